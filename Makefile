@@ -16,11 +16,11 @@ $(BIN)/bench: pyproject.toml requirements-nodeps.txt
 	$(if $(PYTHON_PROBLEM),$(error $(PYTHON_PROBLEM) (3.11, 3.12 and 3.13 are supported); pick one with e.g. `make test PYTHON=python3.12`))
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
+	$(BIN)/pip install --quiet -e '.[test,docs]'
 	$(BIN)/pip install --quiet --no-deps -r requirements-nodeps.txt
 	touch $@
 
-.PHONY: setup validate test
+.PHONY: setup validate test docs
 setup: $(BIN)/bench
 
 validate: setup
@@ -28,3 +28,7 @@ validate: setup
 
 test: setup
 	$(BIN)/pytest -q
+
+# The documentation site, offline, into site/ (open site/index.html).
+docs: setup
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict

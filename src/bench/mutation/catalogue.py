@@ -755,7 +755,8 @@ def _site_offset(ws: Workspace) -> Applied | None:
     return Applied(f"site {site.get('name')}: pos {old} → {site.get('pos')}")
 
 
-@mutation("mjcf-site-wrong-body", "mjcf", "pose", "the last DH frame's site put on the parent body")
+@mutation("mjcf-site-wrong-body", "mjcf", "pose", "the last DH frame's site put on the parent body",
+          refused="is not downstream of the last joint")  # the site is also the tool frame: the chain-order check
 def _site_wrong_body(ws: Workspace) -> Applied | None:
     site = _site_of_frame(ws, ws.spec.n)
     body = ws.body_of(site) if site is not None else None
