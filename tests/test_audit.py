@@ -565,14 +565,15 @@ def test_the_plot_has_one_unit_per_panel(monkeypatch: pytest.MonkeyPatch, tmp_pa
 
 
 def test_audit_help_points_to_the_reference_of_unpublished_and_the_mapping(capsys: pytest.CaptureFixture[str]) -> None:
-    """``bench audit --help`` names docs/spec.md (which documents ``unpublished``) and the README's recipe."""
+    """``bench audit --help`` names docs/spec.md (which documents ``unpublished``) and the tutorial's recipe."""
     from bench.cli.main import main
 
     with pytest.raises(SystemExit):
         main(["audit", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "unpublished" in text and "docs/spec.md" in text and "Your own arm in five steps" in text
+    assert "docs/tutorials/audit.md" in text
     root = MODELS.parent
     assert "`unpublished`" in (root / "docs" / "spec.md").read_text()
-    assert "**Your own arm in five steps**" in (root / "README.md").read_text()
+    assert "## Your own arm in five steps" in (root / "docs" / "tutorials" / "audit.md").read_text()
     assert "a vendor spec's (" not in text

@@ -1,7 +1,7 @@
 """No false alarms: every correct arm passes at many sampled states, including edge states.
 
 The CI version samples 16 384 states per arm (8 chunks); the full 10^6-state
-sweep is ``scripts/false_alarm_sweep.py`` (figures in the README).
+sweep is ``scripts/false_alarm_sweep.py`` (figures in docs/explanation/mutation-suite.md).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """bench: a MuJoCo-validated testbench for the analytic kinematics and dynamics of manipulators.
 
-The public API (what the README's Python section uses)::
+The public API (what docs/how-to/python-api.md uses)::
 
     import bench
     report = bench.validate("elbow_direct", samples=1000, seed=0)

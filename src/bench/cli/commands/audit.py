@@ -19,7 +19,7 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "and D(q), gravity and bias at sampled states. Exit 0 if every quantity is "
                                         "within its tolerance, 1 if one is not. The spec's unpublished (what the "
                                         "vendor does not publish) and [mapping] (how a model is read; no DH frames "
-                                        "needed): docs/spec.md, and the README's 'Your own arm in five steps'.")
+                                        "needed): docs/spec.md, and 'Your own arm in five steps' in docs/tutorials/audit.md.")
     p.add_argument("spec", type=vendor_spec, metavar="SPEC",
                    help="the vendor spec: a shipped arm's name, the name of a vendor spec in models/vendor/ "
                         "(NAME for NAME.toml) or a spec.toml path")
