@@ -88,3 +88,7 @@ nav:
       - Security model: explanation/security.md
       - Performance: explanation/performance.md
   - Gallery: gallery.md
+extra:
+  # a local copy, so that nothing is fetched (Material's offline plugin would load it from unpkg.com)
+  polyfills:
+    - assets/javascripts/iframe-worker-shim.js

@@ -10,6 +10,7 @@ for the syntax of an example.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -110,8 +111,12 @@ def test_the_site_builds_strictly(tmp_path: Path) -> None:
                           cwd=ROOT, capture_output=True, text=True, timeout=300,
                           env=dict(os.environ, PYTHONPATH=str(ROOT / "src"), NO_MKDOCS_2_WARNING="1"))
     assert done.returncode == 0, done.stderr[-4000:]
-    index = (tmp_path / "site" / "index.html").read_text()
-    assert "fonts.googleapis" not in index and "cdn.jsdelivr" not in index  # reads offline
+    pages = list((tmp_path / "site").rglob("*.html"))
+    assert len(pages) >= 30
+    for page in pages:  # reads offline: no script, font, image or stylesheet from the network
+        text = page.read_text()
+        assert not re.search(r'(src|@import)=?"?\s*https?://', text), page
+        assert not re.search(r'<link[^>]+rel="stylesheet"[^>]+href="https?://', text), page
 
 
 def test_the_readme_is_a_front_page() -> None:
