@@ -78,8 +78,9 @@ def _silence_stdout() -> None:
 
 
 def _one_line(text: str, limit: int = 400) -> str:
-    text = " ".join(str(text).split())
-    return text if len(text) <= limit else text[:limit - 1] + "…"
+    from bench.spec.errors import one_line
+
+    return one_line(text, limit)
 
 
 def internal_error(command: str, exc: BaseException) -> str:

@@ -17,6 +17,8 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
+from bench.spec.errors import visible  # noqa: F401 (bench.cli.terminal.visible: text from a file on one line)
+
 if TYPE_CHECKING:
     from rich.console import Console
     from rich.table import Table
@@ -46,14 +48,6 @@ def _console(name: str) -> Console:
         else:
             _consoles[name] = _Console(stderr=True, highlight=False)
     return _consoles[name]
-
-
-def visible(text: object) -> str:
-    """Text from a file as one printable line: control characters (newlines, escapes, bidi overrides,
-    line separators) shown as Python escapes (``\\n``, ``\\x1b``, ``\\u202e``), so no file forges a line."""
-    text = str(text)
-    return text if text.isprintable() else "".join(c if c.isprintable() else c.encode("unicode_escape").decode()
-                                                   for c in text)
 
 
 def data(text: object) -> str:

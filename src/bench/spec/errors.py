@@ -14,11 +14,26 @@ from pathlib import Path
 _SAID: set[str] = set()
 
 
+def visible(text: object) -> str:
+    """Text from a file as one printable line: control characters (newlines, escapes, bidi overrides,
+    line separators) shown as Python escapes (``\\n``, ``\\x1b``, ``\\u202e``), so no file forges a line."""
+    text = str(text)
+    return text if text.isprintable() else "".join(c if c.isprintable() else c.encode("unicode_escape").decode()
+                                                   for c in text)
+
+
+def one_line(text: object, limit: int = 400) -> str:
+    """A message as the one stderr line it is printed as: runs of spaces joined, then :func:`visible` (a name
+    from a model file holding an encoded newline or escape cannot forge a second line), cut at ``limit``."""
+    text = visible(" ".join(str(text).split()))
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
+
 def warn_once(line: str) -> None:
-    """Print a warning line on stderr unless this command has already printed it."""
+    """Print a warning line on stderr (as :func:`one_line`) unless this command has already printed it."""
     if line not in _SAID:
         _SAID.add(line)
-        print(line, file=sys.stderr)
+        print(one_line(line, 2000), file=sys.stderr)
 
 
 def new_command() -> None:

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import sympy
 
-from bench.spec.errors import BenchInputError
+from bench.spec.errors import BenchInputError, one_line
 from bench.spec.expressions import UnsafeCode, check_name, evaluate, parse_expression
 from bench.spec.files import read_text, refuse_special
 from bench.spec.locations import key_line
@@ -248,7 +248,7 @@ def load_spec(arm_or_path: str | Path, vendor: bool = False) -> RobotSpec:
     spec = _Parser(path, read_with_base(path), as_written=True).spec()
     if not _MUTED:
         for warning in spec.warnings:
-            print(f"bench: warning: {path}: {warning}", file=sys.stderr)
+            print(one_line(f"bench: warning: {path}: {warning}", 2000), file=sys.stderr)
     return spec
 
 

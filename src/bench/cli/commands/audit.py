@@ -81,7 +81,7 @@ def crashed(result: object) -> int:  # bench.studies.audit.Audit
 def bad_models(result: object) -> int:  # bench.studies.audit.Audit
     """Each model that was bad input, one line on stderr (as ``bench check`` does for claims files); exit 2."""
     for line in result.errors:
-        terminal.stderr.print(f"bench: error: {line}", markup=False, highlight=False, soft_wrap=True)
+        terminal.stderr.print(f"bench: error: {terminal.visible(line)}", markup=False, highlight=False, soft_wrap=True)
     return 2
 
 
