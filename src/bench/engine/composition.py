@@ -17,13 +17,13 @@ os.environ.setdefault("MUJOCO_GL", "disable")  # dm_control must not look for a 
 import mujoco  # noqa: E402
 from dm_control import mjcf  # noqa: E402
 
-from bench.engine.model_files import require_file  # noqa: E402
+from bench.engine.model_files import require_model  # noqa: E402
 from bench.engine.model_loading import mujoco_message  # noqa: E402
 from bench.spec.errors import BenchInputError  # noqa: E402
 
 
 def _parse(path: Path) -> mjcf.RootElement:
-    require_file(path)
+    require_model(path)  # hardened XML, includes and assets checked: before dm_control reads a byte of them
     try:
         return mjcf.from_path(str(path))
     except Exception as exc:  # dm_control raises many kinds for a malformed file

@@ -1,27 +1,25 @@
 """What a model file is, told before MuJoCo reads it: MJCF (root ``<mujoco>``) or URDF (root ``<robot>``).
 
-Model files are untrusted input: only the first 64 KiB are read, and the first element's name is found
-by skipping the XML declaration, comments, processing instructions and a DOCTYPE by hand (no XML
-parser, so no entity is expanded). Standard library only (the command line reads it too).
+Model files are untrusted input: they are parsed by one hardened path (:mod:`bench.engine.model_xml`),
+which refuses a DOCTYPE, and their includes and assets are checked (:mod:`bench.engine.model_sources`)
+before MuJoCo reads them. Standard library only at import (the command line imports it; lxml is
+imported when a file is parsed).
 """
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 from bench.spec.errors import BenchInputError
 from bench.spec.files import refuse_special, special_kind
 
-HEAD_BYTES = 1 << 16
+HEAD_BYTES = 1 << 12
 ROOTS = {"mujoco": "MJCF", "robot": "URDF"}  # root element -> the model's kind, as messages name it
-_NAME = re.compile(rb"<([A-Za-z_][\w.:-]*)")
-_SPACE = re.compile(rb"\s*")
 
 
 def read_head(path: Path) -> bytes | None:
-    """The first 64 KiB of a file (a UTF-8 byte-order mark dropped), or None if it cannot be read (or is a
-    FIFO, a device or a socket: never opened)."""
+    """The first 4 KiB of a file (a UTF-8 byte-order mark dropped), to tell a TOML spec from XML by its first
+    character (never to read the XML); None if it cannot be read (or is a FIFO, a device or a socket: never opened)."""
     if special_kind(path) is not None:
         return None
     try:
@@ -31,35 +29,11 @@ def read_head(path: Path) -> bytes | None:
         return None
 
 
-def first_element(head: bytes) -> str | None:
-    """The name of the first element in ``head``, or None if ``head`` does not start as XML."""
-    pos = 0
-    while True:
-        pos = _SPACE.match(head, pos).end()
-        for start, end in ((b"<?", b"?>"), (b"<!--", b"-->")):
-            if head.startswith(start, pos):
-                stop = head.find(end, pos + len(start))
-                if stop < 0:
-                    return None
-                pos = stop + len(end)
-                break
-        else:
-            if head.startswith(b"<!DOCTYPE", pos):  # an internal subset [ ... ] may hold '>'
-                bracket, close = head.find(b"[", pos), head.find(b">", pos)
-                if 0 <= bracket < close:
-                    close = head.find(b">", max(head.find(b"]", bracket), bracket))
-                if close < 0:
-                    return None
-                pos = close + 1
-                continue
-            found = _NAME.match(head, pos)
-            return found.group(1).decode("ascii") if found else None
-
-
 def root_element(path: Path) -> str | None:
-    """The name of a file's first element (see :func:`first_element`), or None."""
-    head = read_head(path)
-    return None if head is None else first_element(head)
+    """The name of a file's root element, parsed hardened (:func:`bench.engine.model_xml.root_tag`), or None."""
+    from bench.engine.model_xml import root_tag
+
+    return root_tag(path)
 
 
 def model_word(path: Path) -> str:
@@ -91,23 +65,14 @@ def require_file(path: Path, kind: str | None = None) -> None:
 
 
 def require_model(path: Path) -> None:
-    """Bad input unless ``path`` is a file whose root element is ``<mujoco>`` or ``<robot>``: a file that is
-    not XML, or another XML (SDF, say), is named before MuJoCo is asked to decode it."""
+    """Bad input unless ``path`` is a model file MuJoCo may be handed: a regular file, well-formed XML without
+    a DOCTYPE, whose root element is ``<mujoco>`` or ``<robot>``, and whose includes and assets pass
+    :func:`bench.engine.model_sources.model_sources`. Checked before MuJoCo or dm_control reads a byte of it."""
+    from bench.engine.model_sources import model_sources
+    from bench.engine.model_xml import parse_xml
+
     require_file(path)
-    head = read_head(path) or b""
-    root = first_element(head)
-    if root in ROOTS and re.search(rb"<!ENTITY", head[:head.find(b"<" + root.encode())]):
-        # no model format needs a DTD; refused here, every later xml.etree read of the model expands nothing
-        raise BenchInputError(path, "declares XML entities (<!ENTITY> in a DOCTYPE): not read in a model file")
-    if root in ROOTS:
-        return
-    if root is not None:
+    root = parse_xml(path).tag
+    if root not in ROOTS:
         raise BenchInputError(path, f"root element <{root}>: expected <mujoco> (MJCF) or <robot> (URDF)")
-    if not head.strip():
-        why = "it is empty"
-    elif head.lstrip().startswith(b"<"):
-        why = f"no element in its first {HEAD_BYTES // 1024} KiB"
-    else:
-        text = head[:200].decode("utf-8", errors="replace").strip().splitlines()[0]
-        why = f"it begins {text[:40]!r}"
-    raise BenchInputError(path, f"not an XML file ({why}): expected an MJCF or URDF model")
+    model_sources(path)

@@ -46,6 +46,7 @@ import numpy as np
 
 from bench.engine import mapped_parameters
 from bench.engine.model_files import is_urdf, model_word, require_model
+from bench.engine.model_xml import parse_xml
 from bench.spec.errors import BenchInputError, warn_once
 from bench.spec.robot_spec import MAX_DH_ANGLE, MAX_LENGTH, Mapping
 
@@ -274,12 +275,10 @@ def _over(values: object) -> list[float]:
 
 def _urdf_angle_slips(path: Path) -> list[str]:
     """The URDF's ``origin rpy`` components over 2π (joints, and links' inertial, visual, collision origins).
-    Read with ``xml.etree`` from a file MuJoCo has already parsed (no DTD, no entities to expand)."""
-    import xml.etree.ElementTree as ET
-
+    Read by the hardened path (``bench.engine.model_xml``) MuJoCo's input went through already."""
     try:
-        root = ET.parse(path).getroot()
-    except (ET.ParseError, OSError):
+        root = parse_xml(path)
+    except BenchInputError:
         return []
     found = []
     for kind in ("joint", "link"):
@@ -317,6 +316,8 @@ def angle_slips(mapping: Mapping, spec: mujoco.MjSpec | None = None) -> str | No
     threshold as the spec's DH angles (``MAX_DH_ANGLE``). ``spec``: the MJCF as parsed already, if it is."""
     if mapping.attachments or not mapping.mjcf.is_file():
         return None
+    if spec is None:
+        require_model(mapping.mjcf)
     urdf = is_urdf(mapping.mjcf)
     found = (_urdf_angle_slips(mapping.mjcf) if urdf else
              _mjcf_angle_slips(spec if spec is not None else mujoco.MjSpec.from_file(str(mapping.mjcf))))

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.engine.model_loading import carried_mjcf
+from bench.engine.model_xml import parse_xml
 from bench.spec.expressions import parse_expression
 from bench.spec.robot_spec import RobotSpec, read_with_base
 
@@ -83,6 +84,14 @@ def mjcf_text(values: "np.ndarray | list[float]") -> str:
     return " ".join(repr(float(v)) for v in values)
 
 
+
+def _hardened(mjcf: Path) -> bytes:
+    """The MJCF as the hardened parser read it (no DOCTYPE; comments dropped), for ``xml.etree`` to edit."""
+    from lxml import etree
+
+    return etree.tostring(parse_xml(mjcf))
+
+
 class Workspace:
     """One arm, copied for one mutation.
 
@@ -98,7 +107,7 @@ class Workspace:
         self.directory = directory
         self.raw: dict = copy.deepcopy(read_with_base(spec.path))  # an extending spec is written out whole
         carried = carried_mjcf(spec.mapping)  # a variant's values of mapped attributes, written into the copy
-        self.mjcf = ET.ElementTree(ET.fromstring(carried)) if carried else ET.parse(spec.mapping.mjcf)
+        self.mjcf = ET.ElementTree(ET.fromstring(carried or _hardened(spec.mapping.mjcf)))
         self.patches: list[tuple[object, str, Callable[[Callable], Callable]]] = []
         self._parents = {child: parent for parent in self.mjcf.iter() for child in parent}
 

@@ -12,36 +12,15 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import uuid
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from bench.engine.model_sources import model_sources
+from bench.spec.files import refuse_special
 from bench.spec.robot_spec import RobotSpec, extended
 
-_ASSET_DIRS = {"mesh": "meshdir", "skin": "meshdir", "texture": "texturedir", "hfield": "assetdir"}
-
-
-def _mjcf_files(mjcf: Path, seen: list[Path]) -> None:
-    """``mjcf`` and, recursively, every file it names, appended to ``seen`` in document order."""
-    mjcf = mjcf.resolve()
-    if mjcf in seen:
-        return
-    seen.append(mjcf)
-    try:
-        root = ET.parse(mjcf).getroot()
-    except (ET.ParseError, OSError):
-        return  # hashed as bytes; the loader reports what is wrong with it
-    compiler = root.find("compiler")
-    dirs = {key: (compiler.get(key) if compiler is not None else None) for key in ("meshdir", "texturedir", "assetdir")}
-    for element in root.iter():
-        name = element.get("file")
-        if name is None:
-            continue
-        if element.tag == "include":
-            _mjcf_files(mjcf.parent / name, seen)
-            continue
-        folder = dirs.get(_ASSET_DIRS.get(element.tag, "assetdir")) or dirs.get("assetdir") or ""
-        seen.append((mjcf.parent / folder / name).resolve())
+CHUNK = 1 << 20
 
 
 def source_files(spec: RobotSpec) -> list[Path]:
@@ -49,17 +28,28 @@ def source_files(spec: RobotSpec) -> list[Path]:
     files = extended(spec.path)
     mjcf: list[Path] = []
     for model in (spec.mapping.mjcf, *(path for _, path in spec.mapping.attachments)):
-        _mjcf_files(model, mjcf)
-    return files + [p for p in mjcf if p not in files]
+        mjcf += model_sources(model).files()  # checked (and bounded) by the same walk as before loading
+    return list(dict.fromkeys(files + mjcf))
 
 
 def content_digest(spec: RobotSpec) -> str:
     """SHA-256 over the bytes of :func:`source_files` (paths do not count: a copied arm is the same arm)."""
     digest = hashlib.sha256()
     for path in source_files(spec):
-        data = path.read_bytes() if path.is_file() else f"absent:{path.name}".encode()
-        digest.update(len(data).to_bytes(8, "little") + data)
+        if not path.is_file():
+            digest.update(_framed(f"absent:{path.name}".encode()))
+            continue
+        refuse_special(path, "model's file")
+        with open(path, "rb") as f:  # in chunks: a mesh is hashed without being held whole
+            size = os.fstat(f.fileno()).st_size
+            digest.update(size.to_bytes(8, "little"))
+            for chunk in iter(lambda: f.read(CHUNK), b""):
+                digest.update(chunk)
     return digest.hexdigest()
+
+
+def _framed(data: bytes) -> bytes:
+    return len(data).to_bytes(8, "little") + data
 
 
 def recording_id(spec: RobotSpec, options: dict[str, object], fmt: str) -> str:

@@ -33,11 +33,16 @@ def refuse_special(path: Path, what: str) -> None:
         raise BenchInputError(path, f"is {kind}, not a regular file: expected a {what}")
 
 
-def read_text(path: Path, what: str, limit: int = MAX_TEXT_BYTES) -> str:
-    """A regular file's text (UTF-8), within ``limit`` bytes; OSError and UnicodeDecodeError pass to the caller."""
+def read_bytes(path: Path, what: str, limit: int = MAX_TEXT_BYTES) -> bytes:
+    """A regular file's bytes, within ``limit`` bytes (never more is read); OSError passes to the caller."""
     refuse_special(path, what)
     with open(path, "rb") as f:
         data = f.read(limit + 1)
     if len(data) > limit:
         raise BenchInputError(path, f"over {limit >> 20} MiB: too large for a {what}")
-    return data.decode("utf-8")
+    return data
+
+
+def read_text(path: Path, what: str, limit: int = MAX_TEXT_BYTES) -> str:
+    """A regular file's text (UTF-8), within ``limit`` bytes; OSError and UnicodeDecodeError pass to the caller."""
+    return read_bytes(path, what, limit).decode("utf-8")

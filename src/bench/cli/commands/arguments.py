@@ -93,14 +93,14 @@ def arm_title(name: str) -> str:
 
 def model_kind(path: Path) -> str | None:
     """What ``path`` is if it is an XML robot model (MJCF, URDF) or another XML file, else None (maybe a spec)."""
-    from bench.engine.model_files import first_element, read_head
+    from bench.engine.model_files import read_head, root_element
 
     head = read_head(path)
     if head is None:
         return None
     if not head.lstrip(b" \t\r\n").startswith(b"<") and path.suffix.lower() not in (".xml", ".urdf", ".mjcf"):
         return None  # a spec (TOML) starts with a comment, a table or a key, never with '<'
-    return MODEL_KINDS.get(first_element(head) or "", "an XML file")
+    return MODEL_KINDS.get(root_element(path) or "", "an XML file")
 
 
 def vendor_spec(text: str) -> str:
