@@ -1,13 +1,14 @@
 """Reading a bench recording back: no viewer, no server, just the file's chunks, and nothing taken on trust.
 
-``inspect_recording`` first checks the seal over every byte of the file in pure
-Python (:mod:`bench.recording.seal`): a file cut short or changed anywhere is
-refused before Rerun's native decoder sees a byte of it (on 0.41 some corrupted
-files abort that decoder with SIGABRT, and some are read without complaint
-into different numbers). Then it reads the chunks with
-:class:`rerun.chunk.RrdReader`, with Rerun's log output captured so that none
-reaches the user raw, and checks the content against the digests stored at
-record time: the metadata's SHA-256, the verdict document's, and per check the
+``inspect_recording`` first checks, in pure Python and reading the file in chunks (never whole), its
+size (``MAX_RECORDING_BYTES``), the seal over every byte (:mod:`bench.recording.seal`: a file cut short
+or changed by accident anywhere is refused before Rerun's native decoder sees a byte of it) and the
+message frame with the decoder's work bounded (:mod:`bench.recording.structure`: a compression bomb
+is refused). The seal has no key, so a file changed on purpose and sealed again passes it: on 0.41
+some such files abort the decoder with SIGABRT, and some are read without complaint into different
+numbers. So Rerun reads the chunks in a child process (:mod:`bench.recording.decoding`), whose death,
+timeout or memory is bad input, with Rerun's log output captured so that none reaches the user raw.
+Then the content is checked against the digests stored at record time: the metadata's SHA-256, the verdict document's, and per check the
 SHA-256 of its error series (``/errors/CHECK``: index, [abs, rel] per state),
 its worst errors and where they occurred, all recomputed from the series. Any
 mismatch is "damaged" (exit 2); otherwise the verdict is each worst error
@@ -19,22 +20,14 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import re
-import sys
-import tempfile
-import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import BinaryIO
 
-os.environ.setdefault("RUST_LOG", "off")  # Rerun's Rust logger, if it is first imported here
+import numpy as np
 
-import numpy as np  # noqa: E402
-import pyarrow as pa  # noqa: E402
-import rerun as rr  # noqa: E402
-
-from bench.recording.recorder import (  # noqa: E402
+from bench.recording.decoding import Contents, DecodeError, Names, decode
+from bench.recording.recorder import (
     APPLICATION_ID,
     END,
     ERRORS,
@@ -45,11 +38,13 @@ from bench.recording.recorder import (  # noqa: E402
     series_digest,
     worst_row,
 )
-from bench.recording.seal import SealError, check_seal  # noqa: E402
-from bench.spec.errors import BenchInputError  # noqa: E402
-from bench.spec.files import refuse_special  # noqa: E402
+from bench.recording.seal import SealError, check_seal
+from bench.recording.structure import check_structure
+from bench.spec.errors import BenchInputError
+from bench.spec.files import refuse_special
 
-_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+MAX_RECORDING_BYTES = 256 << 20  # a 10 s UR5 recording is ~5 MB
+DECODE_SECONDS, DECODE_RATE = 15.0, 16 << 20  # the decoder's time: 15 s, and 1 s more per 16 MiB of file
 
 
 @dataclass(frozen=True)
@@ -119,78 +114,46 @@ def _damaged(path: Path, problem: str) -> BenchInputError:
     return BenchInputError(path, f"damaged: {problem}")
 
 
-@contextmanager
-def _rust_log_captured() -> Iterator[list[str]]:
-    """File descriptor 2 redirected to a temporary file for the block; its lines (ANSI codes removed) after it."""
-    lines: list[str] = []
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile() as sink:
-        os.dup2(sink.fileno(), 2)
-        try:
-            yield lines
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            sink.seek(0)
-            text = _ANSI.sub("", sink.read().decode(errors="replace"))
-            lines.extend(line.strip() for line in text.splitlines() if line.strip())
+def _checked(path: Path, f: BinaryIO, size: int) -> None:
+    """The seal, then the message frame and the decoder's bounds, from the open file (in chunks)."""
+    try:
+        check_structure(f, check_seal(f, size))
+    except SealError as exc:
+        if "no bench seal" in str(exc):
+            f.seek(0)
+            if f.read(4) == b"RRF2":
+                raise _damaged(path, f"{exc}; not a bench recording, or not as bench wrote it") from None
+        raise _damaged(path, str(exc)) from None
 
 
-def _chunks(path: Path) -> list[rr.chunk.Chunk]:
-    """The chunks of a sealed file (the seal checked first, in Python)."""
+def _contents(path: Path) -> Contents:
+    """What a sealed file holds (the seal and the frame checked first, in Python; then Rerun, in a child)."""
     refuse_special(path, "recording")
     if not path.is_file():
         raise BenchInputError(path, "no such file")
     try:
-        before = path.stat()
-        data = path.read_bytes()
+        with open(path, "rb") as f:
+            before = os.fstat(f.fileno())
+            if before.st_size > MAX_RECORDING_BYTES:
+                raise BenchInputError(path, f"over {MAX_RECORDING_BYTES >> 20} MiB: too large for a bench recording")
+            _checked(path, f, before.st_size)
     except OSError as exc:
         raise BenchInputError(path, f"cannot read: {exc.strerror}") from None
+    names = Names(META, END, VERDICT, ERRORS, tuple(TIMELINES))
     try:
-        check_seal(data)
-    except SealError as exc:
-        if data[:4] == b"RRF2" and "no bench seal" in str(exc):
-            raise _damaged(path, f"{exc}; not a bench recording, or not as bench wrote it") from None
-        raise _damaged(path, str(exc)) from None
-    try:
-        with _rust_log_captured() as log, warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            reader = rr.chunk.RrdReader(path)
-            stores = reader.recordings()
-            chunks = reader.stream(store=stores[0]).to_chunks() if stores else []
-    except RuntimeError as exc:
-        message = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise _damaged(path, message.removeprefix(f"Failed to read RRD file at {path}: ")) from None
+        contents = decode(path, names, DECODE_SECONDS + before.st_size / DECODE_RATE)
+    except DecodeError as exc:
+        raise _damaged(path, str(exc).removeprefix(f"Failed to read RRD file at {path}: ")) from None
     after = path.stat()
     if (after.st_size, after.st_mtime_ns, after.st_ino) != (before.st_size, before.st_mtime_ns, before.st_ino):
         raise _damaged(path, "the file changed while it was being read")
-    problems = [line for line in log if " ERROR " in f" {line} " or " WARN " in f" {line} "]
-    if problems:
-        raise _damaged(path, f"Rerun reports: {problems[0].split(': ', 1)[-1]}")
-    if not stores:
+    if contents.log:
+        raise _damaged(path, f"Rerun reports: {contents.log[0].split(': ', 1)[-1]}")
+    if contents.application_id is None:
         raise BenchInputError(path, "not a bench recording (no recording in the file)")
-    if stores[0].application_id != APPLICATION_ID:
-        raise BenchInputError(path, f"not a bench recording (application id {stores[0].application_id!r})")
-    return chunks
-
-
-def _entity(batch: pa.RecordBatch) -> str:
-    return (batch.schema.metadata or {}).get(b"rerun:entity_path", b"").decode()
-
-
-def _text(batch: pa.RecordBatch, component: str) -> str | None:
-    if component not in batch.schema.names:
-        return None
-    values = batch.column(component).to_pylist()
-    return values[-1][0] if values and values[-1] else None
-
-
-def _index_values(column: pa.Array) -> np.ndarray:
-    """A timeline column as int64: ns for a duration timeline, the number for a sequence."""
-    if pa.types.is_duration(column.type):
-        return column.cast(pa.int64()).to_numpy(zero_copy_only=False)
-    return column.to_numpy(zero_copy_only=False).astype(np.int64)
+    if contents.application_id != APPLICATION_ID:
+        raise BenchInputError(path, f"not a bench recording (application id {contents.application_id!r})")
+    return contents
 
 
 def _judge(path: Path, timeline: str, check: dict, parts: list[tuple[np.ndarray, np.ndarray]] | None) -> CheckFromFile:
@@ -220,32 +183,8 @@ def inspect_recording(path: str | Path) -> Inspection:
         BenchInputError: the file is missing, not a bench recording, or damaged.
     """
     path = Path(path)
-    meta_text = meta_digest = verdict = None
-    complete = False
-    entities: set[str] = set()
-    errors: dict[tuple[str, str], list[tuple[np.ndarray, np.ndarray]]] = {}
-    ranges: dict[str, list[float]] = {}
-    for chunk in _chunks(path):
-        batch = chunk.to_record_batch()
-        entity = _entity(batch)
-        entities.add(entity)
-        if entity == META:
-            meta_text = _text(batch, "meta") or meta_text
-            meta_digest = _text(batch, "meta_sha256") or meta_digest
-        elif entity == END:
-            complete = _text(batch, "complete") == "yes"
-        elif entity == VERDICT:
-            verdict = _text(batch, "TextDocument:text") or verdict
-        for timeline in set(chunk.timeline_names) & set(TIMELINES):
-            values = _index_values(batch.column(timeline))
-            if len(values) and entity.startswith(ERRORS + "/"):  # the states recorded (tolerance lines run wider)
-                scale = 1e9 if timeline == "time" else 1
-                span = ranges.setdefault(timeline, [np.inf, -np.inf])
-                span[:] = [min(span[0], values.min() / scale), max(span[1], values.max() / scale)]
-            if entity.startswith(ERRORS + "/") and "Scalars:scalars" in batch.schema.names:
-                column = batch.column("Scalars:scalars")
-                rows = np.asarray(column.flatten().to_numpy(zero_copy_only=False), dtype=float).reshape(len(column), 2)
-                errors.setdefault((timeline, entity[len(ERRORS) + 1:]), []).append((values, rows))
+    contents = _contents(path)
+    meta_text, meta_digest, verdict, errors = contents.meta_text, contents.meta_digest, contents.verdict, contents.errors
     if meta_text is None:
         raise BenchInputError(path, "not a bench recording (no /bench metadata)")
     if meta_digest != hashlib.sha256(meta_text.encode()).hexdigest():
@@ -257,11 +196,12 @@ def inspect_recording(path: str | Path) -> Inspection:
         definitions = meta["checks"]
     except (json.JSONDecodeError, KeyError, AttributeError):
         raise _damaged(path, "unreadable /bench metadata") from None
-    if not complete:
+    if not contents.complete:
         raise _damaged(path, "the end marker is missing: the file was cut short")
     if verdict is None or hashlib.sha256(verdict.encode()).hexdigest() != meta.get("verdict_sha256"):
         raise _damaged(path, "the verdict document does not match its recorded SHA-256")
-    inspection = Inspection(str(path), meta, sorted(entities), {k: (v[0], v[1]) for k, v in sorted(ranges.items())})
+    inspection = Inspection(str(path), meta, sorted(contents.entities),
+                            {k: (v[0], v[1]) for k, v in sorted(contents.ranges.items())})
     for timeline, checks in definitions.items():
         inspection.checks[timeline] = [_judge(path, timeline, check, errors.get((timeline, check["name"])))
                                        for check in checks]

@@ -27,6 +27,8 @@ and checksum are rewritten to include the field. Checking a file:
 3. the StreamFooter's xxh32 of the payload (the 4 bytes the SHA-256 cannot
    cover, since they depend on it).
 
+The file is checked from an open file in chunks, never read whole; the footer's payload is bounded.
+
 Every byte is then accounted for: the SHA-256 covers the bytes before the
 seal's digest, the digest covers itself (a changed hex digit no longer
 matches), and the 32 bytes after it are checked field by field.
@@ -36,7 +38,9 @@ from __future__ import annotations
 
 import hashlib
 import struct
+from collections.abc import Callable
 from pathlib import Path
+from typing import BinaryIO
 
 MAGIC = b"bench-seal/1:"
 FIELD_TAG = bytes([(15 << 3) | 2])  # field 15, wire type 2 (length-delimited)
@@ -48,6 +52,8 @@ STREAM_FOOTER = 32
 FOOTER_TAIL = b"RRF2FOOT" + struct.pack("<I", 1)
 END_KIND = 0
 CRC_SEED = 7850921  # rerun's StreamFooter::CRC_SEED ("RERUN" in base 26)
+MAX_FOOTER_BYTES = 16 << 20  # the RRD footer (chunk manifests: ~250 kB for a 10 s UR5 recording), xxh32'd in Python
+CHUNK = 1 << 20
 
 
 class SealError(Exception):
@@ -100,19 +106,25 @@ def xxh32(data: bytes, seed: int = 0) -> int:
     return h
 
 
-def _footer(data: bytes) -> tuple[int, int, int]:
-    """(payload offset, payload size, checksum) of the stream ending ``data``, after checking its frame."""
-    if data[:4] != b"RRF2":
-        raise SealError("not a Rerun recording (an .rrd file starts with RRF2)" if len(data) >= 4 else "empty or cut short")
-    if len(data) < STREAM_HEADER + MESSAGE_HEADER + STREAM_FOOTER:
+Read = Callable[[int, int], bytes]  # (offset, size) -> the file's bytes there
+
+
+def _footer(read: Read, length: int) -> tuple[int, int, int]:
+    """(payload offset, payload size, checksum) of the stream of ``length`` bytes, after checking its frame."""
+    if read(0, 4) != b"RRF2":
+        raise SealError("not a Rerun recording (an .rrd file starts with RRF2)" if length >= 4 else "empty or cut short")
+    if length < STREAM_HEADER + MESSAGE_HEADER + STREAM_FOOTER:
         raise SealError("not an RRD file or cut short")
-    if data[-len(FOOTER_TAIL):] != FOOTER_TAIL:
+    tail = read(length - STREAM_FOOTER, STREAM_FOOTER)
+    if tail[-len(FOOTER_TAIL):] != FOOTER_TAIL:
         raise SealError("the RRD stream footer is missing or altered: the file was cut short or changed")
-    offset, size, crc = struct.unpack_from("<QQI", data, len(data) - STREAM_FOOTER)
-    if offset + size + STREAM_FOOTER != len(data) or offset < STREAM_HEADER + MESSAGE_HEADER:
-        raise SealError(f"the stream footer describes a file of another length than {len(data)} bytes")
-    if struct.unpack_from("<QQ", data, offset - MESSAGE_HEADER) != (END_KIND, size):
+    offset, size, crc = struct.unpack_from("<QQI", tail)
+    if offset + size + STREAM_FOOTER != length or offset < STREAM_HEADER + MESSAGE_HEADER:
+        raise SealError(f"the stream footer describes a file of another length than {length} bytes")
+    if struct.unpack("<QQ", read(offset - MESSAGE_HEADER, MESSAGE_HEADER)) != (END_KIND, size):
         raise SealError("the end-of-stream message does not match the stream footer")
+    if size > MAX_FOOTER_BYTES:
+        raise SealError(f"its RRD footer is over {MAX_FOOTER_BYTES >> 20} MiB")
     return offset, size, crc
 
 
@@ -120,7 +132,7 @@ def seal(path: Path) -> None:
     """Add the seal to the RRD file ``path`` written by Rerun (in place: only the end message's header and the tail change)."""
     with open(path, "r+b") as f:
         data = f.read()
-        offset, size, _ = _footer(data)
+        offset, size, _ = _footer(lambda at, n: data[at:at + n], len(data))
         view = memoryview(data)
         sealed_size = size + len(FIELD) + VALUE_SIZE
         header = struct.pack("<QQ", END_KIND, sealed_size)
@@ -136,14 +148,27 @@ def seal(path: Path) -> None:
         f.truncate()
 
 
-def check_seal(data: bytes) -> None:
-    """Raise :class:`SealError` unless ``data`` is exactly a file :func:`seal` wrote."""
-    offset, size, crc = _footer(data)
+def check_seal(f: BinaryIO, length: int) -> int:
+    """Raise :class:`SealError` unless the open file ``f`` (``length`` bytes) is exactly a file :func:`seal` wrote;
+    the offset of its end message (where the messages stop).
+
+    The file is read in chunks (never whole): the footer, then every byte before the digest through SHA-256."""
+    def read(at: int, n: int) -> bytes:
+        f.seek(at)
+        return f.read(n)
+
+    offset, size, crc = _footer(read, length)
     end = offset + size
     digest_at = end - 64
-    if size < len(FIELD) + VALUE_SIZE or data[digest_at - len(FIELD) - len(MAGIC): digest_at] != FIELD + MAGIC:
+    payload = read(offset, size)
+    if size < len(FIELD) + VALUE_SIZE or payload[-64 - len(FIELD) - len(MAGIC):-64] != FIELD + MAGIC:
         raise SealError("no bench seal (not written by bench record, or rewritten by another tool)")
-    if hashlib.sha256(memoryview(data)[:digest_at]).hexdigest().encode() != data[digest_at:end]:
+    digest = hashlib.sha256()
+    f.seek(0)
+    for start in range(0, digest_at, CHUNK):
+        digest.update(f.read(min(CHUNK, digest_at - start)))
+    if digest.hexdigest().encode() != payload[-64:]:
         raise SealError("its bytes do not match the seal written with it")
-    if xxh32(data[offset:end], CRC_SEED) != crc:
+    if xxh32(payload, CRC_SEED) != crc:
         raise SealError("the stream footer's checksum does not match")
+    return offset - MESSAGE_HEADER
