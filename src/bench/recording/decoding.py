@@ -121,7 +121,9 @@ def _read(path: Path, names: Names) -> Contents:
 
 
 def _child(path: str, names: Names, sender: object) -> None:
-    """The child's work: read, then send ``("ok", Contents)`` or ``("error", first line)``."""
+    """The child's work: read, then send ``("ok", Contents)`` or ``("error", first line)``. A Ctrl-C is the
+    parent's to answer (it stops the child): here it is ignored, so it never reads as the decoder's error."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ.setdefault("RUST_LOG", "off")  # as the parent has it; whatever Rerun logs is captured below
     with tempfile.TemporaryFile() as sink:
         os.dup2(sink.fileno(), 2)
