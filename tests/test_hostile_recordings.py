@@ -80,3 +80,41 @@ def test_a_sparse_file_over_the_budget_is_refused_from_its_size(tmp_path: Path) 
     run, seconds = inspect(huge, tmp_path / "cwd")
     assert run.returncode == 2 and seconds < 10
     assert run.stderr == f"bench: error: {huge}: over 256 MiB: too large for a bench recording\n", run.stderr
+
+
+def forged(path: Path, meta: str) -> Path:
+    """A recording written by Rerun's SDK as an attacker would: bench's application id, a metadata text with its
+    true SHA-256, the end marker, and bench's seal."""
+    import hashlib
+
+    import rerun as rr
+
+    from bench.recording.recorder import APPLICATION_ID, END, FORMAT, META
+    from bench.recording.seal import seal
+
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id="forged", send_properties=False)
+    rec.save(path)
+    rec.log(META, rr.AnyValues(format=FORMAT, arm="x", meta=meta, meta_sha256=hashlib.sha256(meta.encode()).hexdigest()),
+            static=True)
+    rec.log(END, rr.AnyValues(complete="yes"), static=True)
+    rec.flush()
+    rec.disconnect()
+    seal(path)
+    return path
+
+
+@pytest.mark.parametrize("meta, problem", [
+    ("[]", "unreadable /bench metadata (a field is missing or of another type)"),
+    ('{"format": "bench-recording/2"}', "unreadable /bench metadata (a field is missing or of another type)"),
+    ('{"format": "bench-recording/2", "checks": [], "options": 1}', "unreadable /bench metadata (a field"),
+    ("[" * 100_000 + "]" * 100_000, "unreadable /bench metadata"),
+], ids=["a-list", "no-fields", "fields-of-other-types", "deep-nesting"])
+def test_forged_metadata_is_bad_input_not_a_crash(meta: str, problem: str, recording: Path, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    """Forged metadata with its true digest (it used to end in KeyError, AttributeError or RecursionError, exit 3);
+    the twin, the recording bench wrote, is judged."""
+    path = forged(tmp_path / "forged.rrd", meta)
+    assert main(["inspect", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and err.startswith(f"bench: error: {path}: damaged: {problem}"), err
+    assert main(["inspect", str(recording), "--json"]) == 0

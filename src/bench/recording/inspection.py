@@ -40,7 +40,7 @@ from bench.recording.recorder import (
 )
 from bench.recording.seal import SealError, check_seal
 from bench.recording.structure import check_structure
-from bench.spec.errors import BenchInputError
+from bench.spec.errors import BenchInputError, visible
 from bench.spec.files import refuse_special
 
 MAX_RECORDING_BYTES = 256 << 20  # a 10 s UR5 recording is ~5 MB
@@ -163,6 +163,9 @@ def _judge(path: Path, timeline: str, check: dict, parts: list[tuple[np.ndarray,
         raise _damaged(path, f"no error series for check {name!r} on timeline {timeline!r}")
     index = np.concatenate([p[0] for p in parts])
     series = np.concatenate([p[1] for p in parts])
+    if index.shape != series.shape[:1] or not len(index):
+        raise _damaged(path, f"the error series of {name!r} on timeline {timeline!r} has {len(series)} rows for "
+                             f"{len(index)} states")
     order = np.argsort(index, kind="stable")
     index, series = index[order], series[order]
     if series_digest(index, series) != check["series_sha256"]:
@@ -174,6 +177,36 @@ def _judge(path: Path, timeline: str, check: dict, parts: list[tuple[np.ndarray,
     if (judged.n, judged.max_abs_err, judged.max_rel_err, judged.worst_index) != stored:
         raise _damaged(path, f"the worst errors of {name!r} on timeline {timeline!r} differ from those recorded")
     return judged
+
+
+NUMBER = (int, float)
+FIELDS = {"arm": str, "title": str, "recording_id": str, "content_sha256": str, "verdict_sha256": str,
+          "options": dict, "checks": dict}
+OPTIONS = {"trajectory": str, "duration": NUMBER, "rate": NUMBER, "samples": int, "seed": int}
+CHECK = {"name": str, "kind": str, "tol": NUMBER, "series_sha256": str, "n": int, "max_abs_err": NUMBER,
+         "max_rel_err": NUMBER, "worst_index": int}
+
+
+def _shaped(value: object, fields: dict[str, type | tuple[type, ...]]) -> bool:
+    return isinstance(value, dict) and all(isinstance(value.get(k), t) for k, t in fields.items())
+
+
+def _metadata(path: Path, text: str) -> dict:
+    """The /bench metadata, after its shape is checked: every field the inspection reads, of its type (a file
+    sealed again with forged metadata is bad input, never a KeyError)."""
+    try:
+        meta = json.loads(text)
+    except (json.JSONDecodeError, RecursionError):
+        raise _damaged(path, "unreadable /bench metadata") from None
+    if isinstance(meta, dict) and meta.get("format") != FORMAT:
+        raise BenchInputError(path, f"unsupported recording format {visible(meta.get('format'))!r} "
+                                    f"(this bench reads {FORMAT})")
+    checks = meta.get("checks") if isinstance(meta, dict) else None
+    if not (_shaped(meta, FIELDS) and _shaped(meta["options"], OPTIONS)
+            and all(isinstance(t, str) and isinstance(c, list) and all(_shaped(x, CHECK) for x in c)
+                    for t, c in checks.items())):
+        raise _damaged(path, "unreadable /bench metadata (a field is missing or of another type)")
+    return meta
 
 
 def inspect_recording(path: str | Path) -> Inspection:
@@ -189,13 +222,8 @@ def inspect_recording(path: str | Path) -> Inspection:
         raise BenchInputError(path, "not a bench recording (no /bench metadata)")
     if meta_digest != hashlib.sha256(meta_text.encode()).hexdigest():
         raise _damaged(path, "the /bench metadata does not match its recorded SHA-256")
-    try:
-        meta = json.loads(meta_text)
-        if meta.get("format") != FORMAT:
-            raise BenchInputError(path, f"unsupported recording format {meta.get('format')!r} (this bench reads {FORMAT})")
-        definitions = meta["checks"]
-    except (json.JSONDecodeError, KeyError, AttributeError):
-        raise _damaged(path, "unreadable /bench metadata") from None
+    meta = _metadata(path, meta_text)
+    definitions = meta["checks"]
     if not contents.complete:
         raise _damaged(path, "the end marker is missing: the file was cut short")
     if verdict is None or hashlib.sha256(verdict.encode()).hexdigest() != meta.get("verdict_sha256"):

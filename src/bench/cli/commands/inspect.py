@@ -49,32 +49,33 @@ def print_inspection(inspection: Inspection) -> None:
     """What the file holds, then one table per timeline: check, n, worst errors, tolerance, verdict."""
     from bench.recording.recorder import TIMELINES
 
-    meta, options = inspection.meta, inspection.meta["options"]
+    meta, options, data = inspection.meta, inspection.meta["options"], terminal.data  # every text from the file: data()
     out = terminal.stdout
-    out.print(f"[bold]{inspection.path}[/]: {meta['arm']} — {meta['title']}", markup=True, highlight=False)
-    out.print(f"recording id {meta['recording_id']} (content {str(meta['content_sha256'])[:12]}…); seal and digests verified",
-              highlight=False)
-    out.print(f"trajectory {options['trajectory']!r}: {options['duration']:g} s at {options['rate']:g} Hz; "
+    out.print(f"[bold]{data(inspection.path)}[/]: {data(meta['arm'])} — {data(meta['title'])}", markup=True, highlight=False)
+    out.print(f"recording id {data(meta['recording_id'])} (content {data(meta['content_sha256'][:12])}…); "
+              f"seal and digests verified", highlight=False)
+    out.print(f"trajectory {data(repr(options['trajectory']))}: {options['duration']:g} s at {options['rate']:g} Hz; "
               f"validation: {options['samples']} random states (seed {options['seed']}) plus special states")
     for timeline, (first, last) in inspection.ranges.items():
         unit = " s" if timeline == "time" else ""
-        out.print(f"timeline {timeline!r}: {first:g} … {last:g}{unit}")
+        out.print(f"timeline {data(repr(timeline))}: {first:g} … {last:g}{unit}")
     groups = sorted({"/".join(e.split("/")[:2]) for e in inspection.entities if e})
-    out.print(f"{len(inspection.entities)} entities under " + ", ".join(groups), soft_wrap=True)
+    out.print(f"{len(inspection.entities)} entities under " + data(", ".join(groups)), soft_wrap=True)
     for timeline, checks in inspection.checks.items():
-        table = terminal.table(f"timeline {timeline!r}: {TIMELINES.get(timeline, timeline)}")
+        table = terminal.table(f"timeline {data(repr(timeline))}: {data(TIMELINES.get(timeline, timeline))}")
         table.add_column("check", overflow="fold")
         for column in ("n", "max abs err", "max rel err", "tol"):
             terminal.number_column(table, column)
         table.add_column("worst at", overflow="fold")
         table.add_column("", no_wrap=True)
         for c in checks:
-            table.add_row(c.name, str(c.n), _err(c.max_abs_err), _err(c.max_rel_err), f"{c.tol:.0e} {c.kind}",
-                          c.worst_at(), "[green]pass[/]" if c.passed else "[bold red]FAIL[/]")
+            table.add_row(data(c.name), str(c.n), _err(c.max_abs_err), _err(c.max_rel_err), f"{c.tol:.0e} {c.kind}",
+                          data(c.worst_at()), "[green]pass[/]" if c.passed else "[bold red]FAIL[/]")
         terminal.print_table(table)
     failures = inspection.failures()
     out.print("[green]the recording records no failure[/]" if not failures else
-              f"[bold red]the recording records {terminal.plural(len(failures), 'failing check')}[/]: " + ", ".join(failures))
+              f"[bold red]the recording records {terminal.plural(len(failures), 'failing check')}[/]: "
+              + data(", ".join(failures)))
 
 
 def run(args: argparse.Namespace) -> int:
