@@ -1,0 +1,131 @@
+"""Plain-text printing of the derived sums, fast and exactly as sympy's str printer writes them.
+
+A 7-joint arm's c or τ is hundreds of thousands of terms a(x) cos(k·q) (rendered harmonics,
+:meth:`HarmonicRing.render`). sympy's StrPrinter orders the factors of every product by
+``sort_key``, which recurses into each parenthesized sum and orders its terms quadratically, and
+decides every sign and parenthesis through ``precedence``: most of a minute of printing. The
+:class:`FastText` mixin prints sums and products itself, in sympy's order:
+
+* a sum as StrPrinter._print_Add: the terms in :func:`bench.symbolic.term_order.ordered_terms`'s
+  order (sympy's lex order), the generators' sort keys remembered (a sum's key built with that
+  linear order), each term's leading ``-`` as the operator;
+* a product as StrPrinter._print_Mul: a negative coefficient as a leading ``-``, the factors in
+  ``sort_key`` order, which for the factors of these sums is the order of sympy's class keys —
+  numbers (1, …), symbols and their powers by name then exponent (2, …), a sum (3, 1, 'Add'),
+  sin (4, 20), cos (4, 21) —, a rational coefficient p/q split into ``p*…/q``, a sum in parentheses.
+
+Any other shape (two sums or two cosines in one product, a negative power, an unevaluated product)
+is printed by sympy's own method, so the text is the same character for character (tests compare
+it with StrPrinter's on every shipped arm).
+"""
+
+from __future__ import annotations
+
+import sympy
+from sympy.core.sorting import default_sort_key
+from sympy.printing.precedence import PRECEDENCE, precedence
+
+from bench.symbolic.term_order import ordered_terms
+
+# ranks of the factors the fast path orders, as sympy's class keys order them
+NUMBER, SYMBOL, SUM, SINE, COSINE = 1, 2, 3, 4, 5
+ONE_KEY = sympy.S.One.sort_key()
+PLAIN_TERMS = (sympy.Mul, sympy.Symbol, sympy.Number, sympy.Pow, sympy.Function)  # never parenthesized in a sum
+
+
+class Fallback(Exception):
+    """A product the fast path does not print: sympy's _print_Mul prints it."""
+
+
+class FastText:
+    """A StrPrinter mixin: ``_print_Add`` and ``_print_Mul`` as sympy's (default order), fast."""
+
+    _sort_keys: dict[sympy.Basic, object]
+    _floats: dict[sympy.Float, str]
+
+    def sort_key(self, expr: sympy.Basic) -> object:
+        """sympy's ``default_sort_key``, remembered per expression (a sum's generators recur across entries).
+
+        For a sum, Expr.sort_key's value built with the linear term order: (class key, (number of terms,
+        the terms' keys in order), the key of the exponent 1, the coefficient 1); for cos or sin of a sum,
+        (class key, (1, (the sum's key,)), the key of 1, 1), as Expr.sort_key builds it from the argument's.
+        """
+        keys = self.__dict__.setdefault("_sort_keys", {})
+        if expr not in keys:
+            if expr.is_Add:
+                terms = tuple(default_sort_key(t) for t in ordered_terms(expr, self.sort_key))
+                keys[expr] = (expr.class_key(), (len(terms), terms), ONE_KEY, sympy.S.One)
+            elif type(expr) in (sympy.cos, sympy.sin):  # its argument, a sum, keyed as above
+                keys[expr] = (expr.class_key(), (1, (self.sort_key(expr.args[0]),)), ONE_KEY, sympy.S.One)
+            else:
+                keys[expr] = default_sort_key(expr)
+        return keys[expr]
+
+    def _print_Add(self, expr: sympy.Add, order: str | None = None) -> str:  # noqa: N802 - sympy's printer protocol
+        if (order or self.order) is not None:  # type: ignore[attr-defined]
+            return super()._print_Add(expr, order)  # type: ignore[misc]
+        out = []
+        for term in ordered_terms(expr, self.sort_key):
+            t = self._print(term)  # type: ignore[attr-defined]
+            sign = "-" if t.startswith("-") and not term.is_Add else "+"
+            t = t[1:] if sign == "-" else t
+            plain = not term.is_Add and (isinstance(term, PLAIN_TERMS) or precedence(term) >= PRECEDENCE["Add"])
+            out.extend([sign, t if plain else f"({t})"])
+        sign = out.pop(0)
+        return ("" if sign == "+" else sign) + " ".join(out)
+
+    def _print_Mul(self, expr: sympy.Mul) -> str:  # noqa: N802
+        try:
+            return self.product(expr)
+        except Fallback:
+            return super()._print_Mul(expr)  # type: ignore[misc]
+
+    def _print_Float(self, expr: sympy.Float) -> str:  # noqa: N802
+        floats = self.__dict__.setdefault("_floats", {})
+        key = (expr._mpf_, expr._prec)
+        if key not in floats:
+            floats[key] = super()._print_Float(expr)  # type: ignore[misc]
+        return floats[key]
+
+    @staticmethod
+    def rank(factor: sympy.Basic) -> tuple:
+        """The position of a factor in sympy's order (see the module text); Fallback for other kinds."""
+        if factor.is_Symbol:
+            return (SYMBOL, factor.name, 1)
+        if factor.is_Pow and factor.base.is_Symbol and factor.exp.is_Integer and factor.exp > 1:
+            return (SYMBOL, factor.base.name, int(factor.exp))
+        if factor.is_Add:
+            return (SUM,)
+        if type(factor) is sympy.sin:
+            return (SINE,)
+        if type(factor) is sympy.cos:
+            return (COSINE,)
+        raise Fallback
+
+    def product(self, expr: sympy.Mul) -> str:
+        """StrPrinter._print_Mul of an evaluated product: its coefficient first, one of each non-symbol kind."""
+        args = expr.args
+        if args[0] is sympy.S.One or any(a.is_Number for a in args[1:]):
+            raise Fallback  # unevaluated: sympy prints the args as they stand
+        coefficient, rest = (args[0], args[1:]) if args[0].is_Number else (sympy.S.One, args)
+        if not (coefficient.is_Rational or coefficient.is_Float):
+            raise Fallback
+        sign = ""
+        if coefficient < 0:
+            sign, coefficient = "-", -coefficient
+        ranked = sorted(((self.rank(a), a) for a in rest), key=lambda pair: pair[0])
+        kinds = [r for r, _ in ranked if r[0] != SYMBOL]
+        if len(kinds) != len(set(kinds)):
+            raise Fallback  # two sums (or two cosines) would be ordered by their arguments
+        numerator, denominator = [], ""
+        if coefficient.is_Rational:
+            if coefficient.p != 1:
+                numerator.append(str(coefficient.p))
+            if coefficient.q != 1:
+                denominator = f"/{coefficient.q}"
+        else:
+            numerator.append(self._print(coefficient))  # type: ignore[attr-defined]
+        for _, a in ranked:
+            text = self._print(a)  # type: ignore[attr-defined]
+            numerator.append(f"({text})" if a.is_Add else text)
+        return sign + "*".join(numerator or ["1"]) + denominator
