@@ -139,34 +139,74 @@ def test_cache_is_json_and_round_trips_exactly(cache: Path) -> None:
 
 
 def corrupt_entries(entry: Path) -> dict[str, str]:
-    """Foreign and damaged versions of a good cache entry's text."""
+    """Foreign and damaged versions of a good cache entry's text (an entry with expressions and code)."""
     good = json.loads(entry.read_text())
     evil_source = "def evaluate(q, qd, qdd, p):\n    return [__import__('os').system('touch PWNED')]\n"
+    return {
+        **damaged(good),
+        "unknown node": json.dumps({**good, "exprs": [["eval", ["I", "1"]]] + good["exprs"][1:]}),
+        "hostile source": json.dumps({**good, "source": evil_source}),
+        "hostile symbol": json.dumps({**good, "symbols": [["a; import os", {}]] + good["symbols"][1:]}),
+        "bad assumption": json.dumps({**good, "symbols": [["q1", {"__class__": True}]] + good["symbols"][1:]}),
+    }
+
+
+def damaged(good: dict) -> dict[str, str]:
+    """Any entry's foreign and damaged versions."""
     return {
         "not json": "\x80\x04pickle",
         "a pickle": "cos\nsystem\n(S'touch PWNED'\ntR.",
         "other format": json.dumps({**good, "format": "x"}),
-        "unknown node": json.dumps({**good, "exprs": [["eval", ["I", "1"]]] + good["exprs"][1:]}),
         "wrong shape": json.dumps({**good, "shape": [3, 3]}),
-        "wrong name": json.dumps({**good, "name": "c"}),
-        "hostile source": json.dumps({**good, "source": evil_source}),
-        "hostile symbol": json.dumps({**good, "symbols": [["a; import os", {}]] + good["symbols"][1:]}),
-        "bad assumption": json.dumps({**good, "symbols": [["q1", {"__class__": True}]] + good["symbols"][1:]}),
+        "wrong name": json.dumps({**good, "name": "tau"}),
         "deep": "[" * 100_000 + "]" * 100_000,
     }
 
 
-def test_a_corrupt_or_foreign_cache_entry_is_a_miss_and_is_rewritten(cache: Path, tmp_path: Path, monkeypatch) -> None:
+def corrupt_tables(entry: Path) -> dict[str, str]:
+    """Foreign and damaged versions of a good table entry (a dynamic quantity's, :mod:`harmonic_table`)."""
+    good = json.loads(entry.read_text())
+    table = good["table"]
+
+    def changed(**fields: object) -> str:
+        return json.dumps({**good, "table": {**table, **fields}})
+
+    return {
+        **damaged(good),
+        "not a table": json.dumps({**good, "table": "os.system"}),
+        "foreign variable": changed(variables=[["p", "__import__('os')"]] + table["variables"][1:]),
+        "index out of range": changed(harmonic=[10**6] + table["harmonic"][1:]),
+        "text for a number": changed(cos=["1"] + table["cos"][1:]),
+        "not finite": changed(cos=[float("inf")] + table["cos"][1:]),
+        "huge exponent": changed(monomials=[[10**9] * len(table["monomials"][0])] + table["monomials"][1:]),
+        "terms of another shape": changed(sin=table["sin"][1:]),
+    }
+
+
+def corrupt_texts(entry: Path) -> dict[str, str]:
+    """Foreign and damaged versions of a good texts entry (a dynamic quantity's printed entries)."""
+    good = json.loads(entry.read_text())
+    return {**damaged(good), "numbers for texts": json.dumps({**good, "texts": [1] * len(good["texts"])}),
+            "texts of another quantity": json.dumps({**good, "texts": good["texts"][1:]})}
+
+
+@pytest.mark.parametrize(("quantity", "corrupt"), [("T_0_2", corrupt_entries), ("D", corrupt_tables),
+                                                   ("D.text", corrupt_texts)])
+def test_a_corrupt_or_foreign_cache_entry_is_a_miss_and_is_rewritten(quantity: str, corrupt, cache: Path,  # noqa: ANN001
+                                                                     tmp_path: Path, monkeypatch) -> None:
     spec = load_spec("elbow_direct")
-    first = Derivations.for_spec(spec).get("D")
-    (entry,) = cache.glob("*-D.json")
+    name = quantity.split(".")[0]
+    first = Derivations.for_spec(spec).get(name)
+    first.texts  # noqa: B018 - printed, so D's texts are cached too
+    (entry,) = cache.glob(f"*-{quantity}.json")
     good = entry.read_text()
     monkeypatch.chdir(tmp_path)
-    for label, text in corrupt_entries(entry).items():
+    for label, text in corrupt(entry).items():
         entry.write_text(text)
-        assert Derivations.for_spec(spec).cached("D") is None, label
-        derived = Derivations.for_spec(spec).get("D")
-        assert derived.exprs == first.exprs and entry.read_text() == good, label
+        if quantity == name:
+            assert Derivations.for_spec(spec).cached(name) is None, label
+        derived = Derivations.for_spec(spec).get(name)
+        assert derived.exprs == first.exprs and derived.texts == first.texts and entry.read_text() == good, label
     assert not (tmp_path / "PWNED").exists()
     assert not any(p.name.endswith(".tmp") for p in cache.iterdir())
 

@@ -135,12 +135,20 @@ def test_derive_bad_quantity_is_bad_input(cli) -> None:
 
 
 def test_derivations_are_cached_on_disk() -> None:
+    """A kinematic quantity's expressions and code; a dynamic one's table and, once printed, its texts."""
     spec = load_spec("cartesian")
-    first = Derivations.for_spec(spec).get("D")
-    assert cache.load(cache.spec_key(spec.path), "D")["exprs"] == first.exprs
-    cached = Derivations.for_spec(spec).cached("D")
+    key = cache.spec_key(spec.path)
+    first = Derivations.for_spec(spec).get("T_0_2")
+    assert cache.load(key, "T_0_2")["exprs"] == first.exprs
+    cached = Derivations.for_spec(spec).cached("T_0_2")
     assert isinstance(cached, Derived) and cached.exprs == first.exprs and cached.source == first.source
-    assert Derivations.for_spec(spec).get("D").exprs == first.exprs  # read back
+    assert Derivations.for_spec(spec).get("T_0_2").exprs == first.exprs  # read back
+    D = Derivations.for_spec(spec).get("D")
+    assert cache.load(key, "D")["table"] == D.table.to_json() and cache.load(key, "D.text") is None
+    texts = D.texts
+    assert cache.load(key, "D.text")["texts"] == list(texts)
+    again = Derivations.for_spec(spec).cached("D")
+    assert again is not None and again.texts == texts and again.exprs == D.exprs
 
 
 def test_every_shipped_arm_derives_and_validates(cli) -> None:

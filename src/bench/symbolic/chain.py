@@ -475,6 +475,28 @@ class SymbolicArm:
                 total = total - mass * dot(g, p)
         return self.ring.drop_vanishing(total, self.vanishes) if self.derived else total
 
+    @cached_property
+    def gravity_h(self) -> list[PolyElement]:
+        """φ_k = ∂P/∂q_k (Spong eq. 7.55), exactly in the ring."""
+        P = self.link_potential_h(None)
+        return [self.ring.diff(P, q) for q in self.q]
+
+    def elements(self, name: str) -> list[PolyElement]:
+        """The ring elements of D, c, phi, P or P_k (canonical name), row-major: D[k, j] at k n + j,
+        c[i, j, k] at (i n + j) n + k; d_kj and d_jk (c_ijk and c_jik) are the same object."""
+        n = self.chain.n
+        if name == "D":
+            return [e for row in self.inertia_h for e in row]
+        if name == "c":
+            return [self.christoffel_h[i, j, k] for i in range(n) for j in range(n) for k in range(n)]
+        if name == "phi":
+            return self.gravity_h
+        if name == "P":
+            return [self.link_potential_h(None)]
+        if name.startswith("P_"):
+            return [self.link_potential_h(int(name[2:]))]
+        raise ValueError(f"{name} is not a quantity of the harmonic ring")
+
     # -- rendered quantities ------------------------------------------------------
     def inertia(self) -> sympy.Matrix:
         """D(q), product-to-sum form."""
@@ -483,10 +505,7 @@ class SymbolicArm:
     def christoffel(self) -> sympy.Array:
         """c_ijk as an n×n×n array, index [i, j, k] 0-based."""
         n = self.chain.n
-        rendered: dict[tuple[int, int, int], sympy.Expr] = {}
-        for (i, j, k), p in self.christoffel_h.items():
-            rendered[i, j, k] = rendered.get((j, i, k)) if (j, i, k) in rendered else self.render(p)
-        return sympy.Array([[[rendered[i, j, k] for k in range(n)] for j in range(n)] for i in range(n)])
+        return sympy.Array([[[self.render(self.christoffel_h[i, j, k]) for k in range(n)] for j in range(n)] for i in range(n)])
 
     def potential(self, frame: int | None = None) -> sympy.Expr:
         """P(q) (all bodies) or the potential energy of the bodies riding on one frame."""
@@ -494,17 +513,24 @@ class SymbolicArm:
 
     def gravity(self) -> sympy.Matrix:
         """φ(q) = ∂P/∂q (Spong eq. 7.55)."""
-        P = self.link_potential_h(None)
-        return sympy.Matrix([self.render(self.ring.diff(P, q)) for q in self.q])
+        return sympy.Matrix([self.render(e) for e in self.gravity_h])
 
     def equations_of_motion(self) -> sympy.Matrix:
-        """τ_k = Σ_j d_kj q̈_j + Σ_ij c_ijk q̇_i q̇_j + φ_k (Spong eq. 7.57), grouped by q̈ and q̇ q̇."""
-        n, D, c, phi = self.chain.n, self.inertia(), self.christoffel(), self.gravity()
-        tau = []
-        for k in range(n):
-            terms = [D[k, j] * self.qdd[j] for j in range(n)]
-            for i in range(n):
-                terms.append(c[i, i, k] * self.qd[i] ** 2)
-                terms += [(c[i, j, k] + c[j, i, k]) * self.qd[i] * self.qd[j] for j in range(i + 1, n)]
-            tau.append(sympy.Add(*terms, phi[k]))
-        return sympy.Matrix(tau)
+        """τ(q, q̇, q̈) of :func:`motion_equations`."""
+        return motion_equations(self.inertia(), self.christoffel(), self.gravity(), self.qd, self.qdd)
+
+
+def motion_equations(D: object, c: object, phi: object, qd: tuple[sympy.Symbol, ...],
+                     qdd: tuple[sympy.Symbol, ...]) -> sympy.Matrix:
+    """τ_k = Σ_j d_kj q̈_j + Σ_ij c_ijk q̇_i q̇_j + φ_k (Spong eq. 7.57), grouped by q̈ and q̇ q̇.
+
+    D[k, j], c[i, j, k] and phi[k] index the rendered quantities (sympy or object arrays).
+    """
+    n, tau = len(qd), []
+    for k in range(n):
+        terms = [D[k, j] * qdd[j] for j in range(n)]  # type: ignore[index]
+        for i in range(n):
+            terms.append(c[i, i, k] * qd[i] ** 2)  # type: ignore[index]
+            terms += [(c[i, j, k] + c[j, i, k]) * qd[i] * qd[j] for j in range(i + 1, n)]  # type: ignore[index]
+        tau.append(sympy.Add(*terms, phi[k]))  # type: ignore[index]
+    return sympy.Matrix(tau)

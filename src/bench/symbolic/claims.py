@@ -1117,7 +1117,7 @@ def derive_context(source: str, quantities: tuple[str, ...]) -> tuple[str, str, 
         if derived.family in ("D", "c", "phi", "P", "tau") and not context.derivations.chain.bodies:
             raise BenchInputError(path, f"{quantity}: [arms.{name}] has no bodies")
         _, printed = context.truth_arrays(derived.name)
-        shown = Derived(derived.name, derived.shape, tuple(printed.ravel()), derived.source)
+        shown = Derived(derived.name, derived.shape, tuple(printed.ravel()), derived.source, derived.table)
         check = None
         if context.spec is not None:
             states = sampled_states(context.spec, DERIVE_SAMPLES, DERIVE_SEED)

@@ -16,6 +16,7 @@ A quantity name is what ``bench derive`` and claims files use:
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -24,8 +25,9 @@ import sympy
 
 from bench.spec.expressions import UnsafeCode, check_name
 from bench.spec.robot_spec import RobotSpec
-from bench.symbolic import cache, codegen
-from bench.symbolic.chain import Chain, SymbolicArm, joint_symbols
+from bench.symbolic import cache, codegen, notation
+from bench.symbolic.chain import Chain, SymbolicArm, joint_symbols, motion_equations
+from bench.symbolic.harmonic_table import HarmonicTable, motion_table, table_of
 
 TITLES = {"T": "forward kinematics", "J": "geometric Jacobian", "D": "inertia matrix D(q)", "c": "Christoffel symbols",
           "phi": "gravity vector φ(q) = ∂P/∂q", "P": "potential energy", "tau": "equations of motion τ"}
@@ -56,14 +58,28 @@ def canonical(name: str, n: int) -> str:
     raise UnknownQuantity(f"unknown quantity {name!r} (T, T_i_j, J, J_k, D, c, phi, P, P_k, tau)")
 
 
-@dataclass(frozen=True)
+RING_FAMILIES = ("D", "c", "phi", "P")  # quantities of the harmonic ring, evaluated from their tables
+Expressions = tuple[sympy.Expr, ...] | Callable[[], tuple[sympy.Expr, ...]]
+
+
+@dataclass(frozen=True, eq=False)
 class Derived:
-    """One derived quantity: its expressions (row-major) and the numpy code that evaluates them."""
+    """One derived quantity: its expressions (row-major) and what evaluates them numerically.
+
+    ``expressions`` is the tuple, or a function that renders it on first use (a 7-joint c's
+    sympy form takes longer than the derivation; the MuJoCo comparison does not need it), and
+    ``printed`` a function that gives their texts (the cache holds a dynamic quantity's texts:
+    reading 300 000 rendered terms back into sympy takes longer than deriving them).
+    A kinematic quantity is evaluated by its generated numpy ``source``; a dynamic one (D, c, φ,
+    P, τ) by the :class:`HarmonicTable` of its ring elements, the polynomials its text renders.
+    """
 
     name: str
     shape: tuple[int, ...]
-    exprs: tuple[sympy.Expr, ...]
-    source: str
+    expressions: Expressions
+    source: str = ""
+    table: HarmonicTable | None = None
+    printed: Callable[[], tuple[str, ...]] | None = None
 
     @property
     def family(self) -> str:
@@ -73,13 +89,25 @@ class Derived:
     def title(self) -> str:
         return TITLES[self.family]
 
+    @cached_property
+    def exprs(self) -> tuple[sympy.Expr, ...]:
+        e = self.expressions
+        return e if isinstance(e, tuple) else tuple(e())
+
+    @cached_property
+    def texts(self) -> tuple[str, ...]:
+        """Each entry's plain text (:func:`notation.text`), row-major; ``printed`` gives them if set (from the cache)."""
+        return tuple(self.printed()) if self.printed is not None else texts_of(self.exprs)
+
     def entry(self, index: tuple[int, ...]) -> sympy.Expr:
         """The expression at a 0-based index."""
         return self.exprs[int(np.ravel_multi_index(index, self.shape))] if self.shape else self.exprs[0]
 
     def array(self) -> np.ndarray:
         """The expressions as an object array of the quantity's shape."""
-        return np.array(self.exprs, dtype=object).reshape(self.shape)
+        out = np.empty(len(self.exprs), dtype=object)
+        out[:] = self.exprs
+        return out.reshape(self.shape)
 
     @cached_property
     def evaluator(self) -> codegen.Evaluator:
@@ -87,12 +115,21 @@ class Derived:
 
     def evaluate(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, params: dict[str, object]) -> np.ndarray:
         """Numeric values (N, *shape)."""
-        values = codegen.evaluate(self.evaluator, q, qd, qdd, params)
+        if self.table is not None:
+            values = self.table.evaluate(q, qd, qdd, params)
+        else:
+            values = codegen.evaluate(self.evaluator, q, qd, qdd, params)
         return values.reshape((len(values), *self.shape))
 
 
 class Derivations:
-    """The derived quantities of one chain, computed on demand and cached on disk per spec."""
+    """The derived quantities of one chain, computed on demand and cached on disk per spec.
+
+    A dynamic quantity's cache entry is its table; the texts of its entries are a second entry
+    (``NAME.text``), written when they are first printed; its expressions are rendered from the
+    ring when asked for. τ is assembled from D, c and φ (their tables and expressions), so it
+    reuses what deriving them computed or cached.
+    """
 
     def __init__(self, chain: Chain, cache_key: str | None = None) -> None:
         self.chain = chain
@@ -100,6 +137,7 @@ class Derivations:
         self.memory: dict[str, Derived] = {}
         n = chain.n
         self.joints = {"q": joint_symbols(n), "qd": joint_symbols(n, "qd"), "qdd": joint_symbols(n, "qdd")}
+        self.columns = {s.name: i for i, s in enumerate(self.joints["q"])}
 
     @classmethod
     def for_spec(cls, spec: RobotSpec) -> Derivations:
@@ -118,46 +156,105 @@ class Derivations:
         if derived is None:
             derived = self.derive(name)
             if self.cache_key:
-                cache.store(self.cache_key, name, derived.exprs, name=name, shape=[int(k) for k in derived.shape],
-                                     source=derived.source)
+                fields = {"table": derived.table.to_json()} if derived.table else {"source": derived.source}
+                exprs = () if derived.table else derived.exprs
+                cache.store(self.cache_key, name, exprs, name=name, shape=[int(k) for k in derived.shape], **fields)
         self.memory[name] = derived
         return derived
 
     def cached(self, name: str) -> Derived | None:
-        """The quantity from the disk cache if its entry is well-formed: right name, shape and safe code; else None."""
+        """The quantity from the disk cache if its entry is well-formed: right name, shape and safe code
+        (or a table of this chain's variables); else None."""
         record = cache.load(self.cache_key, name)  # type: ignore[arg-type]
         if record is None:
             return None
         shape, exprs, source = record.get("shape"), record["exprs"], record.get("source")
-        if (record.get("name") != name or not isinstance(shape, list) or not all(type(k) is int and k > 0 for k in shape)
-                or int(np.prod(shape)) != len(exprs) or not isinstance(source, str)):
+        if record.get("name") != name or not isinstance(shape, list) or not all(type(k) is int and k > 0 for k in shape):
+            return None
+        size = int(np.prod(shape))
+        if family(name) in RING_FAMILIES + ("tau",):
+            try:
+                table = HarmonicTable.from_json(record.get("table"))
+            except (ValueError, TypeError, KeyError, OverflowError):
+                return None
+            if len(table.element) != size or (table.n, table.angles, table.variables) != self.table_variables():
+                return None
+            return Derived(name, tuple(shape), lambda: self.rendered(name), table=table, printed=lambda: self.printed(name))
+        if len(exprs) != size or not isinstance(source, str) or not self.safe(exprs):
             return None
         try:
-            for s in set().union(*(e.free_symbols for e in exprs)):
-                check_name(s.name)  # the symbols numpy_source may print again (claims do)
             codegen.check_source(source)
         except UnsafeCode:
             return None
         return Derived(name, tuple(shape), exprs, source)
 
+    @staticmethod
+    def safe(exprs: tuple[sympy.Expr, ...]) -> bool:
+        """Whether every symbol of cached expressions has a plain name (numpy_source may print them again; claims do)."""
+        try:
+            for s in set().union(*(e.free_symbols for e in exprs)):
+                check_name(s.name)
+        except UnsafeCode:
+            return False
+        return True
+
+    def table_variables(self) -> tuple:
+        """(n, angles, variables) a table of this chain's ring has."""
+        ring = self.arm.ring
+        return (self.chain.n, tuple(self.columns[q.name] for q in ring.revolute),
+                tuple(("q", self.columns[s.name]) if s.name in self.columns else ("p", s.name) for s in ring.polynomial))
+
+    def printed(self, name: str) -> tuple[str, ...]:
+        """A dynamic quantity's texts: the cached ``NAME.text`` entry if it is well-formed, else printed and cached."""
+        derived = self.get(name)
+        shape = [int(k) for k in derived.shape]
+        record = cache.load(self.cache_key, name + ".text") if self.cache_key else None
+        texts = record.get("texts") if record and record.get("name") == name and record.get("shape") == shape else None
+        if isinstance(texts, list) and len(texts) == len(derived.table.element) and all(type(t) is str for t in texts):  # type: ignore[union-attr]
+            return tuple(texts)
+        texts = texts_of(derived.exprs)
+        if self.cache_key:
+            cache.store(self.cache_key, name + ".text", (), name=name, shape=shape, texts=list(texts))
+        return texts
+
+    def rendered(self, name: str) -> tuple[sympy.Expr, ...]:
+        """A dynamic quantity's expressions, rendered from its ring elements (τ from D, c, φ)."""
+        if name == "tau":
+            D, c, phi = (self.get(q).array() for q in ("D", "c", "phi"))
+            return tuple(motion_equations(D, c, phi, self.joints["qd"], self.joints["qdd"]))
+        return tuple(self.arm.render(p) for p in self.arm.elements(name))
+
     def expressions(self, name: str) -> sympy.Expr | sympy.Matrix | sympy.Array:
-        """The symbolic result of one quantity (canonical name)."""
+        """The symbolic result of one kinematic quantity (canonical name)."""
         arm = self.arm
         if m := re.fullmatch(r"T_(\d+)_(\d+)", name):
             return arm.transform(int(m.group(1)), int(m.group(2)))
-        if m := re.fullmatch(r"J_(\d+)", name):
-            return arm.jacobian(int(m.group(1)))
-        if m := re.fullmatch(r"P_(\d+)", name):
-            return arm.potential(int(m.group(1)))
-        return {"D": arm.inertia, "c": arm.christoffel, "phi": arm.gravity, "P": arm.potential,
-                "tau": arm.equations_of_motion}[name]()
+        return arm.jacobian(int(name.split("_")[1]))
 
     def derive(self, name: str) -> Derived:
+        n = self.chain.n
+        if name == "tau":
+            D, c, phi = (self.get(q) for q in ("D", "c", "phi"))
+            return Derived(name, (n,), lambda: self.rendered(name), table=motion_table(D.table, c.table, phi.table, n),
+                           printed=lambda: self.printed(name))
+        if family(name) in RING_FAMILIES:
+            elements = self.arm.elements(name)
+            shape = {"D": (n, n), "c": (n, n, n), "phi": (n,)}.get(family(name), ())
+            return Derived(name, shape, lambda: self.rendered(name), table=table_of(self.arm.ring, elements, n, self.columns),
+                           printed=lambda: self.printed(name))
         result = self.expressions(name)
-        if isinstance(result, sympy.Expr):
-            shape, exprs = (), (result,)
-        elif isinstance(result, sympy.MatrixBase):
-            shape, exprs = (result.rows,) if name in ("phi", "tau") else result.shape, tuple(result)
-        else:
-            shape, exprs = tuple(int(k) for k in result.shape), tuple(sympy.flatten(result.tolist()))
-        return Derived(name, shape, exprs, codegen.numpy_source(exprs, self.joints))
+        return Derived(name, result.shape, tuple(result), codegen.numpy_source(tuple(result), self.joints))
+
+
+def texts_of(exprs: tuple[sympy.Expr, ...]) -> tuple[str, ...]:
+    """:func:`notation.text` of each expression, equal ones printed once (d12 = d21)."""
+    done: dict[sympy.Expr, str] = {}
+    for e in exprs:
+        if e not in done:
+            done[e] = notation.text(e)
+    return tuple(done[e] for e in exprs)
+
+
+def family(name: str) -> str:
+    """The family of a canonical quantity name (T_0_2 → T, P_1 → P)."""
+    return name.split("_")[0]

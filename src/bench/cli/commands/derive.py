@@ -67,10 +67,13 @@ def entries(result: DerivedResult, latex: bool, modified: bool = False) -> list[
     from bench.symbolic import notation
 
     d = result.derived
-    show = notation.latex if latex else notation.text
+
+    def shown(flat: int) -> str:  # a text from the derivation (cached for a dynamic quantity); LaTeX printed here
+        return notation.latex(d.exprs[flat]) if latex else d.texts[flat]
+
     if not d.shape:
         label = d.name.replace("_", "_{") + "}" if latex and "_" in d.name else d.name
-        return [(label, show(d.exprs[0]))]
+        return [(label, shown(0))]
     if latex and d.family in ("T", "J"):
         parts = d.name.split("_")
         label = (notation.transform_name(int(parts[1]), int(parts[2]), modified, latex=True) if d.family == "T"
@@ -78,13 +81,19 @@ def entries(result: DerivedResult, latex: bool, modified: bool = False) -> list[
         return [(label, notation.latex_matrix(d.array().tolist()))]
     indices = list(itertools.product(*(range(s) for s in d.shape)))
     if d.family not in ("D", "c"):
-        return [(entry_name(d.family, i, d.name, latex, modified), show(d.entry(i))) for i in indices]
-    groups: dict[object, list[str]] = {}  # sympy expression -> its entries
+        return [(entry_name(d.family, i, d.name, latex, modified), shown(flat)) for flat, i in enumerate(indices)]
+    keys = d.exprs if latex else d.texts  # equal entries have equal keys
+    groups: dict[object, int] = {}  # key -> its first entry
+    labels: dict[object, list[str]] = {}
     zeros: list[str] = []
-    for index in indices:
-        expr = d.entry(index)
-        (zeros if expr == 0 else groups.setdefault(expr, [])).append(entry_name(d.family, index, d.name, latex))
-    lines = [(" = ".join(labels), show(expr)) for expr, labels in groups.items()]
+    for flat, index in enumerate(indices):
+        key = keys[flat]
+        if key == (0 if latex else "0"):
+            zeros.append(entry_name(d.family, index, d.name, latex))
+            continue
+        groups.setdefault(key, flat)
+        labels.setdefault(key, []).append(entry_name(d.family, index, d.name, latex))
+    lines = [(" = ".join(labels[key]), shown(flat)) for key, flat in groups.items()]
     if zeros:
         lines.append(((r"\text{all other } c_{ijk}" if latex else "all other c_ijk") if d.family == "c" else " = ".join(zeros), "0"))
     return lines

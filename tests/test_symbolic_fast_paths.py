@@ -1,0 +1,110 @@
+"""The fast paths of ``bench derive`` give what the slow ones did, exactly.
+
+* A dynamic quantity is evaluated from the table of its ring elements (:mod:`harmonic_table`), not
+  from generated code of its printed expressions; the two agree on every quantity of every small
+  shipped arm, so what is validated against MuJoCo is what is printed. Broken twin: one
+  coefficient of a table changed.
+* Sums and products are printed by :class:`sum_printer.FastText`; the text is StrPrinter's own,
+  character for character. Broken twin: a printer that puts a sum after cos or sin in a product.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from sympy.printing.str import StrPrinter
+
+from bench.spec.robot_spec import load_spec
+from bench.symbolic import codegen, notation
+from bench.symbolic.chain import Chain
+from bench.symbolic.derivations import Derivations
+from bench.symbolic.derive import sampled_states
+from bench.symbolic.sum_printer import COSINE, SUM
+from bench.symbolic.term_order import ordered_terms
+
+SMALL_ARMS = ["elbow_direct", "elbow_remote", "elbow_fivebar", "elbow_fivebar_unbalanced", "scara", "cartesian",
+              "articulated_wrist", "pendulum"]  # ur5 and the 7-joint arms: scripts/compare_derive_outputs.py
+DYNAMIC = ("D", "c", "phi", "P", "P_1", "tau")
+SLOW = {"articulated_wrist": ("D", "phi")}  # its c and τ: a minute of sympy's own printing
+
+
+def dynamic(arm: str) -> tuple[str, ...]:
+    return SLOW.get(arm, DYNAMIC)
+
+
+def code_values(derivations: Derivations, name: str, arm: str) -> tuple[np.ndarray, np.ndarray]:
+    """(table's values, the generated code's values of the printed expressions) at sampled states."""
+    spec = load_spec(arm)
+    states = sampled_states(spec, 4, 0)
+    derived = derivations.get(name)
+    table = derived.evaluate(states.q, states.qd, states.qdd, spec.values)
+    fn = codegen.compile_source(codegen.numpy_source(derived.exprs, derivations.joints))
+    code = codegen.evaluate(fn, states.q, states.qd, states.qdd, spec.values).reshape(table.shape)
+    return table, code
+
+
+@pytest.mark.parametrize("arm", SMALL_ARMS)
+def test_tables_evaluate_the_printed_expressions(arm: str) -> None:
+    derivations = Derivations(Chain.from_spec(load_spec(arm)))
+    for name in dynamic(arm):
+        table, code = code_values(derivations, name, arm)
+        assert np.allclose(table, code, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(code).max())), (arm, name)
+
+
+def test_broken_twin_a_changed_table_coefficient_is_caught() -> None:
+    derivations = Derivations(Chain.from_spec(load_spec("elbow_direct")))
+    D = derivations.get("D")
+    cos = D.table.cos.copy()
+    cos[np.argmax(np.abs(cos))] *= 1.01
+    derivations.memory["D"] = dataclasses.replace(D, table=dataclasses.replace(D.table, cos=cos))
+    table, code = code_values(derivations, "D", "elbow_direct")
+    assert not np.allclose(table, code, rtol=1e-6)
+
+
+class SympyText(notation.TextbookText):
+    """TextbookText with sympy's own _print_Add, _print_Mul and _print_Float (the reference)."""
+
+    def _print_Add(self, expr, order=None) -> str:  # noqa: ANN001, N802
+        return StrPrinter._print_Add(self, expr, order)
+
+    def _print_Mul(self, expr) -> str:  # noqa: ANN001, N802
+        return StrPrinter._print_Mul(self, expr)
+
+    def _print_Float(self, expr) -> str:  # noqa: ANN001, N802
+        return StrPrinter._print_Float(self, expr)
+
+    def _as_ordered_terms(self, expr, order=None) -> list:  # noqa: ANN001
+        return ordered_terms(expr) if (order or self.order) is None and expr.is_Add else StrPrinter._as_ordered_terms(self, expr, order)
+
+
+class SympyClaimText(SympyText):
+    def _print_Symbol(self, expr) -> str:  # noqa: ANN001, N802
+        return expr.name
+
+
+@pytest.mark.parametrize("arm", SMALL_ARMS)
+def test_fast_text_is_sympys_text(arm: str) -> None:
+    derivations = Derivations(Chain.from_spec(load_spec(arm)))
+    reference, claims = SympyText({"full_prec": False}), SympyClaimText({"full_prec": False})
+    for name in ("T", "J", *dynamic(arm)):
+        for expr in dict.fromkeys(derivations.get(name).exprs):
+            assert notation.text(expr) == reference.doprint(expr), (arm, name)
+            assert notation.claim_text(expr) == claims.doprint(expr), (arm, name)
+
+
+class SumLast(notation.TextbookText):
+    """Broken twin: a parenthesized sum ranked after cos and sin in a product."""
+
+    @staticmethod
+    def rank(factor) -> tuple:  # noqa: ANN001
+        rank = notation.TextbookText.rank(factor)
+        return (COSINE + 1,) if rank == (SUM,) else rank
+
+
+def test_broken_twin_a_misordered_product_is_caught() -> None:
+    derivations = Derivations(Chain.from_spec(load_spec("articulated_wrist")))
+    reference, twin = SympyText({"full_prec": False}), SumLast({"full_prec": False})
+    exprs = derivations.get("D").exprs
+    assert any(twin.doprint(e) != reference.doprint(e) for e in exprs)
