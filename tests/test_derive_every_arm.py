@@ -42,16 +42,12 @@ def help_families() -> list[str]:
     return re.findall(r"[A-Za-z_]+", text.split("(default")[0])
 
 
-# Not in the suite: c and τ of a 7-joint arm (cold, `bench derive iiwa c` takes about 150 s of CPU, mostly
-# printing and compiling its 343 entries; scripts/benchmark_derive.py measures them). Every other family of
-# every shipped arm is derived and validated here, cold.
-OVER_THE_SUITE_BUDGET = {7: ("c", "tau")}
-
-
 def quantities(n: int) -> list[str]:
-    """Each family once, the indexed ones at a pair or frame other than the default (T_{n−1}_n, J_1, P_1)."""
+    """Each family once, the indexed ones at a pair or frame other than the default (T_{n−1}_n, J_1, P_1).
+
+    One derive call per arm, so τ reuses its D, c and φ (a 7-joint arm's c and τ cold: about 15 s of CPU)."""
     names = {"T_i_j": f"T_{n - 1}_{n}", "J_k": "J_1", "P_k": "P_1"}
-    return [names.get(f, f) for f in help_families() if f not in OVER_THE_SUITE_BUDGET.get(n, ())]
+    return [names.get(f, f) for f in help_families()]
 
 
 def test_the_help_lists_the_families_this_test_enumerates() -> None:

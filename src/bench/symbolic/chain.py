@@ -444,14 +444,19 @@ class SymbolicArm:
 
     @cached_property
     def christoffel_h(self) -> dict[tuple[int, int, int], PolyElement]:
-        """c_ijk (0-based keys) from the symbolic ∂D/∂q (Spong eq. 7.52)."""
-        n, D = self.chain.n, self.inertia_h
-        dD = [[[self.ring.diff(D[k][j], self.q[i]) for j in range(n)] for k in range(n)] for i in range(n)]  # [i][k][j]
+        """c_ijk (0-based keys) from the symbolic ∂D/∂q (Spong eq. 7.52): ½ ∂d_kj/∂q_i + ½ ∂d_ki/∂q_j − ½ ∂d_ij/∂q_k,
+        each ½ ∂d/∂q taken once (D is symmetric: ∂d_kj = ∂d_jk)."""
+        n, D, half = self.chain.n, self.inertia_h, sympy.Rational(1, 2)
+        dD: dict[tuple[int, int, int], PolyElement] = {}  # [i, k, j]: ½ ∂d_kj/∂q_i, k ≤ j
+        for i in range(n):
+            for k in range(n):
+                for j in range(k, n):
+                    dD[i, k, j] = dD[i, j, k] = self.ring.diff(D[k][j], self.q[i], half)
         c = {}
         for k in range(n):
             for i in range(n):
                 for j in range(i, n):
-                    c[i, j, k] = c[j, i, k] = (dD[i][k][j] + dD[j][k][i] - dD[k][i][j]) * self.ring.constant(sympy.Rational(1, 2))
+                    c[i, j, k] = c[j, i, k] = dD[i, k, j] + dD[j, k, i] - dD[k, i, j]
         return c
 
     def link_potential_h(self, frame: int | None) -> PolyElement:

@@ -160,13 +160,20 @@ class HarmonicRing:
         raise NotTrigPolynomial(f"{type(expr).__name__} is not supported in {expr}")
 
     # -- calculus -------------------------------------------------------------------
-    def diff(self, p: PolyElement, q: sympy.Symbol) -> PolyElement:
-        """∂p/∂q, exactly: ∂z^k/∂q_r = i k z^k for revolute q_r, the usual rule otherwise."""
+    def diff(self, p: PolyElement, q: sympy.Symbol, scale: int | sympy.Rational = 1) -> PolyElement:
+        """``scale`` · ∂p/∂q, exactly: ∂z^k/∂q_r = i k z^k for revolute q_r, the usual rule otherwise.
+
+        For a revolute q_r each term a z^k becomes i k_r s a z^k = (−k_r s Im a) + i (k_r s Re a), written
+        straight into a new element (no re-sorting, no re-conversion of the coefficients).
+        """
+        factor = QQ_I.dom.convert(scale) if not isinstance(scale, sympy.Rational) else QQ_I.dom.from_sympy(scale)
         if q in self.angle_index:
             j = self.angle_index[q]
-            return self.ring({m: c * I_UNIT * m[j] for m, c in p.terms() if m[j] != 0})
+            out = self.ring.zero.copy()
+            out.update({m: QQ_I(-c.y * (m[j] * factor), c.x * (m[j] * factor)) for m, c in p.items() if m[j] != 0})
+            return out
         if q in self.index:
-            return p.diff(self.ring.gens[self.index[q]])
+            return p.diff(self.ring.gens[self.index[q]]) * self.ring(QQ_I(factor, 0))
         return self.ring.zero
 
     def drop_vanishing(self, p: PolyElement, vanishes: Callable[[sympy.Expr], bool]) -> PolyElement:
