@@ -29,7 +29,6 @@ from bench.symbolic.term_order import ordered_terms
 
 # ranks of the factors the fast path orders, as sympy's class keys order them
 NUMBER, SYMBOL, SUM, SINE, COSINE = 1, 2, 3, 4, 5
-ONE_KEY = sympy.S.One.sort_key()
 PLAIN_TERMS = (sympy.Mul, sympy.Symbol, sympy.Number, sympy.Pow, sympy.Function)  # never parenthesized in a sum
 
 
@@ -44,22 +43,36 @@ class FastText:
     _floats: dict[sympy.Float, str]
 
     def sort_key(self, expr: sympy.Basic) -> object:
-        """sympy's ``default_sort_key``, remembered per expression (a sum's generators recur across entries).
-
-        For a sum, Expr.sort_key's value built with the linear term order: (class key, (number of terms,
-        the terms' keys in order), the key of the exponent 1, the coefficient 1); for cos or sin of a sum,
-        (class key, (1, (the sum's key,)), the key of 1, 1), as Expr.sort_key builds it from the argument's.
-        """
+        """sympy's ``default_sort_key``, remembered per expression (a sum's factors recur across entries)."""
         keys = self.__dict__.setdefault("_sort_keys", {})
         if expr not in keys:
-            if expr.is_Add:
-                terms = tuple(default_sort_key(t) for t in ordered_terms(expr, self.sort_key))
-                keys[expr] = (expr.class_key(), (len(terms), terms), ONE_KEY, sympy.S.One)
-            elif type(expr) in (sympy.cos, sympy.sin):  # its argument, a sum, keyed as above
-                keys[expr] = (expr.class_key(), (1, (self.sort_key(expr.args[0]),)), ONE_KEY, sympy.S.One)
-            else:
-                keys[expr] = default_sort_key(expr)
+            keys[expr] = self.new_sort_key(expr)
         return keys[expr]
+
+    def new_sort_key(self, expr: sympy.Basic) -> object:
+        """Expr.sort_key's value, (class key, (number of args, their keys), the exponent's key, the coefficient),
+        with the args of a sum in :func:`ordered_terms`' order and those of a product sorted by this key:
+        sympy orders a sum's terms with its quadratic as_ordered_terms at every level of nesting."""
+        if expr.is_Atom or not isinstance(expr, sympy.Expr):
+            return default_sort_key(expr)
+        coefficient, rest = expr.as_coeff_Mul()
+        exponent = sympy.S.One
+        if rest.is_Pow:
+            rest, exponent = rest.as_base_exp()
+            if rest is sympy.S.Exp1:
+                return default_sort_key(expr)
+        if rest.is_Atom:
+            return default_sort_key(expr)
+        if rest.is_Add:
+            args = ordered_terms(rest, self.sort_key)
+        elif rest.is_Mul:
+            if not rest.is_commutative:
+                return default_sort_key(expr)
+            args = sorted(rest.args, key=self.sort_key)
+        else:
+            args = list(rest.args)
+        keys = tuple(self.sort_key(a) for a in args)
+        return rest.class_key(), (len(keys), keys), default_sort_key(exponent), coefficient
 
     def _print_Add(self, expr: sympy.Add, order: str | None = None) -> str:  # noqa: N802 - sympy's printer protocol
         if (order or self.order) is not None:  # type: ignore[attr-defined]
