@@ -4,8 +4,8 @@
     PYTHONPATH=src python scripts/benchmark_derive.py ur5 D c    # one arm and quantities
 
 The standard set is the 7-joint arms' D (iiwa, Spong's table; panda, Craig's), their φ, the
-balanced five-bar's whole derivation (two chains) and ur5's; `--slow` adds iiwa's c and panda's τ
-(minutes each, cold). Each run is a new interpreter, so imports (sympy, mujoco) are
+balanced five-bar's whole derivation (two chains) and ur5's; `--slow` adds both arms' c and τ
+(a minute or more each, cold: printing their text is most of it). Each run is a new interpreter, so imports (sympy, mujoco) are
 included, as a user would see them; CPU is the child's user + system time. One table, measured
 in the same run, with the cold / warm ratios side by side.
 """
@@ -21,7 +21,7 @@ import time
 
 STANDARD = (("iiwa", ("D",)), ("panda", ("D",)), ("iiwa", ("phi",)), ("panda", ("phi",)), ("elbow_fivebar", ()),
             ("ur5", ()))
-SLOW = (("iiwa", ("c",)), ("panda", ("tau",)))
+SLOW = (("iiwa", ("c",)), ("iiwa", ("tau",)), ("panda", ("c",)), ("panda", ("tau",)))
 
 
 def run(arm: str, quantities: tuple[str, ...], cache: str) -> tuple[float, float]:
