@@ -16,8 +16,11 @@ whitelist of constructs is turned into sympy, node by node:
 
 Everything else (attributes, subscripts, strings, lambdas, comprehensions,
 keyword arguments, comparisons, ``^`` …) is bad input naming the construct.
-The work is bounded before it is done: the text's length, the tree's depth,
-exact powers by the size of their result, and the degree of the result.
+The work is bounded before it is done (:mod:`bench.spec.budgets`): the text's length, the tree's
+depth, every number's size and magnitude estimated before an operation computes it (a literal's
+exponent before it is read: ``1e999999999`` is refused, not computed), the precision of ``Float``,
+the order of ``diff``, the degree of the result and its size written out (names that each use the
+previous one twice grow exponentially).
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from collections.abc import Callable, Mapping
 
 import sympy
 
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
 # The names of the numpy function bench.symbolic.codegen generates (its arguments q, qd, qdd, p): a
@@ -53,18 +57,57 @@ def check_name(name: str) -> None:
         raise UnsafeCode(f"{name!r} is not a usable symbol name (a plain identifier without a leading "
                          f"underscore, not a keyword, not one of {', '.join(sorted(RESERVED))})")
 
+
+class _Refused(Exception):
+    """A construct or a size the whitelist does not allow (turned into a BenchInputError)."""
+
+
+MAX_LENGTH = int(budgets.EXPRESSION_CHARACTERS)
+MAX_DEPTH = int(budgets.EXPRESSION_DEPTH)
+MAX_NODES = int(budgets.EXPRESSION_NODES)
+MAX_BITS = int(budgets.NUMBER_BITS)
+MAX_DECIMAL_EXPONENT = int(budgets.NUMBER_EXPONENT)
+MAX_EXPONENT = int(budgets.EXPONENT)
+MAX_DIFF_ORDER = int(budgets.DIFF_ORDER)
+MAX_BINARY_EXPONENT = budgets.BINARY_EXPONENT
+
+
+def bounded_float(*args: object) -> sympy.Float:
+    """``Float(x)`` or ``Float(x, digits)`` with at most FLOAT_DIGITS digits (a billion would take gigabytes)."""
+    if len(args) == 2 and not (isinstance(args[1], sympy.Integer) and 0 < args[1] <= budgets.FLOAT_DIGITS.value):
+        raise _Refused(f"Float: precision {clipped(str(args[1]), 20)} is not a number of digits 1..{int(budgets.FLOAT_DIGITS)}")
+    return sympy.Float(*args)
+
+
+def bounded_diff(expr: object, *variables: object) -> sympy.Expr:
+    """``diff(f, x, 2, y, …)`` of total order at most DIFF_ORDER, one order at a time, each result's size
+    written out checked against EXPRESSION_NODES (nested functions grow with every order)."""
+    orders: list[tuple[object, int]] = []
+    for v in variables:
+        if isinstance(v, sympy.Integer) and orders:
+            orders[-1] = (orders[-1][0], orders[-1][1] + int(v) - 1)
+        else:
+            orders.append((v, 1))
+    total = sum(k for _, k in orders) or 1
+    if total > MAX_DIFF_ORDER or any(k < 0 for _, k in orders):
+        raise _Refused(f"diff: order {total} is above {MAX_DIFF_ORDER}")
+    result = sympy.sympify(expr, strict=True)
+    for variable, k in orders or [(None, 1)]:
+        for _ in range(k):
+            result = sympy.diff(result, *(() if variable is None else (variable,)))
+            if (size := nodes(result)) > MAX_NODES:
+                raise _Refused(f"diff: the derivative has {size:,} nodes written out (at most {MAX_NODES:,})")
+    return result
+
+
 # The names every expression may use besides its own symbols (claims add diff and C1, S23 …).
 FUNCTIONS: dict[str, object] = {
-    name: getattr(sympy, name) for name in ("pi", "sin", "cos", "tan", "sqrt", "atan2", "Rational", "Integer", "Float")
-}
-MAX_LENGTH = 10_000  # characters of one expression
-MAX_DEPTH = 100  # nesting of the syntax tree
-MAX_POWER_BITS = 10_000  # size of an exact numeric power's result
-MAX_EXPONENT = 64  # |numeric exponent| on a symbolic base, and the degree of a result
+    name: getattr(sympy, name) for name in ("pi", "sin", "cos", "tan", "sqrt", "atan2", "Rational", "Integer")
+} | {"Float": bounded_float}
 
 _OPERATORS: dict[type, Callable[[object, object], object]] = {
     ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
-    ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: _power(a, b),
+    ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a ** b,
 }
 _UNARY: dict[type, Callable[[object], object]] = {ast.UAdd: lambda a: +a, ast.USub: lambda a: -a}
 # What a refused construct is called in the message (anything not listed: its node type's name).
@@ -80,10 +123,6 @@ _CONSTRUCTS: dict[type, str] = {
     ast.LShift: "the operator <<", ast.RShift: "the operator >>", ast.FloorDiv: "the operator //",
     ast.Mod: "the operator %", ast.MatMult: "the operator @",
 }
-
-
-class _Refused(Exception):
-    """A construct or a size the whitelist does not allow (turned into a BenchInputError)."""
 
 
 def _refused(construct: ast.AST) -> _Refused:
@@ -123,6 +162,10 @@ def parse_expression(
             raise BenchInputError(source, f"{where}: {value!r} is not a finite number")
         if isinstance(value, int):
             return sympy.Integer(value)
+        try:
+            checked_decimal(repr(value))
+        except ValueError as exc:
+            raise BenchInputError(source, f"{where}: {exc}") from None
         return exact_decimal(repr(value)) if exact else sympy.Float(value)
     if not isinstance(value, str):
         raise BenchInputError(source, f"{where}: expected a number or expression, got {type(value).__name__}")
@@ -136,6 +179,7 @@ def parse_expression(
     builder = _Builder(text, symbols, exact)
     try:
         expr = builder.build(tree.body, 0)
+        builder.sizes.check_sum([expr])  # what sympy made of the numbers, within the same budget
         degree = _degree(expr) if isinstance(expr, sympy.Basic) else 0
     except RecursionError:  # a deep expression from the caller's symbols (claims' names)
         raise BenchInputError(source, f"{where}: {shown(value)} is nested too deeply") from None
@@ -149,32 +193,38 @@ def parse_expression(
         raise BenchInputError(source, f"{where}: {shown(value)} is not an expression")
     if degree > MAX_EXPONENT:
         raise BenchInputError(source, f"{where}: {shown(value)} has degree {degree} (at most {MAX_EXPONENT})")
+    if (size := nodes(expr)) > MAX_NODES:  # a name that uses the previous one twice, ten times over
+        raise BenchInputError(source, f"{where}: {shown(value)} has {size:,} nodes written out with the names it "
+                                      f"uses (at most {MAX_NODES:,})")
     return expr
-
-
-MAX_DECIMAL_EXPONENT = 400  # |e| of an exact decimal literal m·10^e: 1e999999999 is refused, not computed
 
 
 def exact_decimal(literal: str) -> sympy.Rational:
     """A decimal literal (``0.1``, ``2.5e-3``) as the exact rational it writes, its exponent bounded first."""
+    return sympy.Rational(*checked_decimal(literal).as_integer_ratio())
+
+
+def checked_decimal(literal: str) -> decimal.Decimal:
+    """A decimal literal read without computing it, refused if its exponent or its digits are out of budget."""
     number = decimal.Decimal(literal.replace("_", ""))
     if not number.is_finite():
         raise ValueError(f"{literal} is not a finite number")
-    exponent = number.as_tuple().exponent
-    if abs(number.adjusted()) > MAX_DECIMAL_EXPONENT or abs(int(exponent)) > MAX_DECIMAL_EXPONENT + 100:
-        raise ValueError(f"the number {literal} is out of range (|exponent| at most {MAX_DECIMAL_EXPONENT})")
-    numerator, denominator = number.as_integer_ratio()
-    return sympy.Rational(numerator, denominator)
+    digits = len(number.as_tuple().digits)
+    if number and abs(number.adjusted()) > MAX_DECIMAL_EXPONENT or abs(int(number.as_tuple().exponent)) > MAX_DECIMAL_EXPONENT + digits:
+        raise ValueError(f"the number {clipped(literal, 30)} is out of range (|exponent| at most {MAX_DECIMAL_EXPONENT})")
+    return number
 
 
 class _Builder:
-    """Builds the sympy expression of a whitelisted syntax tree, node by node."""
+    """Builds the sympy expression of a whitelisted syntax tree, node by node, each operation's numbers
+    sized (:class:`_Sizes`) before it is computed."""
 
     def __init__(self, text: str, symbols: Mapping[str, object], exact: bool = False) -> None:
         self.text = text
         self.symbols = symbols
         self.exact = exact
         self.unknown: set[str] = set()
+        self.sizes = _Sizes()
 
     def build(self, node: ast.AST, depth: int) -> object:
         if depth > MAX_DEPTH:
@@ -187,6 +237,10 @@ class _Builder:
             return _UNARY[type(node.op)](self.build(node.operand, depth + 1))
         if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
             left, right = self.build(node.left, depth + 1), self.build(node.right, depth + 1)
+            if isinstance(node.op, ast.Pow):
+                self.sizes.check_power(left, right)
+            else:
+                self.sizes.check_sum([left, right])
             return _OPERATORS[type(node.op)](left, right)
         if isinstance(node, ast.Call):
             return self.call(node, depth)
@@ -198,14 +252,17 @@ class _Builder:
             kind = {str: "a string", bytes: "a string", bool: "a boolean", complex: "an imaginary number"}.get(
                 type(value), type(value).__name__)
             raise _Refused(f"{kind} is not allowed in an expression")
+        literal = ast.get_source_segment(self.text, node) or repr(value)
         if isinstance(value, int):
+            if value.bit_length() > MAX_BITS or value and math.log10(value) > MAX_DECIMAL_EXPONENT:
+                raise _Refused(f"the number {clipped(literal, 30)} is out of range (|exponent| at most {MAX_DECIMAL_EXPONENT})")
             return sympy.Integer(value)
-        literal = ast.get_source_segment(self.text, node)
+        try:
+            number = checked_decimal(literal)  # before sympy reads it: Float("1e999999999") computes 10**999999999
+        except ValueError as exc:
+            raise _Refused(str(exc)) from None
         if self.exact:
-            try:
-                return exact_decimal(literal)
-            except ValueError as exc:
-                raise _Refused(str(exc)) from None
+            return sympy.Rational(*number.as_integer_ratio())
         return sympy.Float(literal)  # as parse_expr's auto_number
 
     def name(self, name: str) -> object:
@@ -233,27 +290,88 @@ class _Builder:
             for a in args:
                 if isinstance(a, sympy.Integer) and abs(a) > MAX_EXPONENT:
                     raise _Refused(f"{node.func.id}: argument {a} is above {MAX_EXPONENT}")
+        self.sizes.check_sum(args)  # Rational(a, b), atan2(y, x): at most the sizes of their arguments together
         return function(*args)
+
+
+class _Sizes:
+    """The numbers of expressions sized before an operation combines them: an upper bound on the bits of an
+    exact number's numerator and denominator, and on |log2| of any number's magnitude (exact or Float).
+
+    Sums, products and quotients at most add their operands' sizes (sympy gathers the numeric coefficients
+    of a product); a power multiplies them by its exponent. Memoized per subexpression: linear overall.
+    """
+
+    def __init__(self) -> None:
+        self.memo: dict[sympy.Basic, tuple[int, float]] = {}
+
+    def of(self, value: object) -> tuple[int, float]:
+        if not isinstance(value, sympy.Basic):
+            return 0, 0.0
+        if value in self.memo:
+            return self.memo[value]
+        if isinstance(value, sympy.Float):
+            sign, mantissa, exponent, bits = value._mpf_
+            size = (0, abs(math.log2(mantissa) + exponent) if mantissa else 0)
+        elif isinstance(value, sympy.Rational):
+            size = (_bits(value), _magnitude(value))
+        else:
+            parts = [self.of(a) for a in value.args]
+            size = (max((b for b, _ in parts), default=0), max((m for _, m in parts), default=0.0))
+        self.memo[value] = size
+        return size
+
+    def check_sum(self, values: list[object]) -> None:
+        sizes = [self.of(v) for v in values]
+        _check(sum(b for b, _ in sizes), sum(m for _, m in sizes) + (len(sizes) > 1), values)
+
+    def check_power(self, base: object, exponent: object) -> None:
+        (bits, magnitude), (exponent_bits, exponent_magnitude) = self.of(base), self.of(exponent)
+        if isinstance(exponent, sympy.Number):
+            factor = abs(float(exponent)) if exponent.is_finite and exponent_magnitude < 64 else math.inf
+            if isinstance(base, sympy.Rational) and isinstance(exponent, sympy.Rational):
+                bits = bits * int(abs(exponent.p))
+            elif not isinstance(base, sympy.Number) and factor > MAX_EXPONENT:
+                raise _Refused(f"the exponent {clipped(str(exponent), 20)} is above {MAX_EXPONENT}")
+            magnitude = magnitude * factor
+        else:  # a symbolic exponent: the base's numbers stay as they are; the exponent's are sized as a sum's
+            bits, magnitude = bits + exponent_bits, magnitude + exponent_magnitude
+        _check(bits, magnitude, [base, exponent], f"the power {clipped(str(base), 20)}**{clipped(str(exponent), 20)}")
+
+
+OUT_OF_RANGE = f"beyond 2**{MAX_BINARY_EXPONENT} ≈ 1e{int(MAX_BINARY_EXPONENT * math.log10(2))}, the numbers a float holds"
+
+
+def _check(bits: float, magnitude: float, values: list[object], what: str = "") -> None:
+    """Refuse an operation whose numbers would be over NUMBER_BITS or out of range, before it is computed."""
+    if bits > MAX_BITS or magnitude > MAX_BINARY_EXPONENT:
+        what = what or "combining " + ", ".join(clipped(str(v), 20) for v in values)
+        why = f"too large (over {MAX_BITS} bits)" if bits > MAX_BITS else f"out of range ({OUT_OF_RANGE})"
+        raise _Refused(f"{what} would be {why}")
 
 
 def _bits(number: sympy.Rational) -> int:
     return max(int(number.p).bit_length(), int(number.q).bit_length(), 1)
 
 
-def _power(base: object, exponent: object) -> object:
-    """``base ** exponent``, refused before it is computed if its result would be huge.
+def _magnitude(number: sympy.Rational) -> float:
+    """|log2| of a rational's magnitude (0 for zero)."""
+    if not number:
+        return 0.0
+    return abs(math.log2(abs(int(number.p))) - math.log2(int(number.q)))
 
-    An exact power of exact numbers grows with bits(base)·|exponent|; a symbolic base grows in degree.
-    A Float on either side is computed at fixed precision, so it is cheap whatever its size.
-    """
-    if isinstance(exponent, sympy.Rational):
-        if isinstance(base, sympy.Rational):
-            if _bits(base) * abs(exponent) > MAX_POWER_BITS:
-                raise _Refused(f"the power {clipped(str(base), 20)}**{clipped(str(exponent), 20)} is too large "
-                               f"(over {MAX_POWER_BITS} bits)")
-        elif not isinstance(base, sympy.Float) and abs(exponent) > MAX_EXPONENT:
-            raise _Refused(f"the exponent {exponent} is above {MAX_EXPONENT}")
-    return base ** exponent
+
+def nodes(expr: object, weights: Mapping[sympy.Basic, int] | None = None) -> int:
+    """The size of an expression written out as a tree (a shared subexpression counted every time it
+    appears), a symbol in ``weights`` counting as that many nodes; linear in the expression's DAG."""
+    weights = weights or {}
+    memo: dict[sympy.Basic, int] = {}
+    def size(e: sympy.Basic) -> int:
+        if e in memo:
+            return memo[e]
+        memo[e] = weights.get(e, 1) if not e.args else 1 + sum(size(a) for a in e.args)
+        return memo[e]
+    return size(expr) if isinstance(expr, sympy.Basic) else 1
 
 
 def _degree(expr: sympy.Basic) -> int:

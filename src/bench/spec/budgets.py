@@ -1,0 +1,121 @@
+"""The bench's budgets: every limit on the work one input may ask for, in one place.
+
+Each limit is checked before the work it bounds (a size estimated before a number or an
+expression is built, a count before a loop, samples × memory before any sample is drawn), and an
+input over it is bad input naming the file or the option and the limit: ``bench: error: FILE:
+key: … (at most N)``, exit 2. What the estimates cannot see is bounded by a clock: a claim that
+takes longer than :data:`CLAIM_SECONDS` is undecided, "too costly", and the other claims go on.
+
+:data:`LIMITS` lists them for the documentation (the README's Security section).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Limit:
+    """One budget: its value and what it counts."""
+
+    value: int | float
+    what: str  # "characters of one expression"
+
+    def __int__(self) -> int:
+        return int(self.value)
+
+
+# -- expressions (specs, claims, vendor specs) --------------------------------------
+EXPRESSION_CHARACTERS = Limit(10_000, "characters of one expression")
+EXPRESSION_DEPTH = Limit(100, "nesting depth of one expression's syntax tree")
+EXPRESSION_NODES = Limit(20_000, "nodes of one expression with every name and derived parameter it uses written out")
+NUMBER_BITS = Limit(10_000, "bits of an exact number's numerator or denominator (also of a power's or a product's result)")
+NUMBER_EXPONENT = Limit(300, "|decimal exponent| of any number, written or computed (1e300; floats end near 1.8e308)")
+FLOAT_DIGITS = Limit(100, "digits of precision of Float(x, digits)")
+EXPONENT = Limit(64, "|numeric exponent| on a symbolic base, and the polynomial degree of an expression")
+DIFF_ORDER = Limit(64, "total order of one diff(...) (an integer order, or a symbol repeated)")
+# -- counts -------------------------------------------------------------------------
+PARAMETERS = Limit(1_000, "[parameters] of one spec (or a claims context's parameters and names)")
+CLAIMS = Limit(1_000, "[[claims]] of one file")
+WAYPOINTS = Limit(10_000, "[[waypoints]] of one task file")
+GRID_POINTS = Limit(10_000, "points of a --vary sweep (the product of its STEPS)")
+TOML_DEPTH = Limit(32, "nesting of tables and arrays in one TOML file")
+EXTENDS = Limit(16, "specs in one extends chain")
+# -- options ------------------------------------------------------------------------
+SAMPLES = Limit(10**8, "states of a streamed sweep (bench validate, bench mutate; chunked, constant memory)")
+HELD_SAMPLES = Limit(10**6, "states held in memory at once (bench audit, derive, singularities, record, --align)")
+PATH_STEPS = Limit(100_000, "steps of a singularity path ([singularities.path] steps)")
+TRAJECTORY_POINTS = Limit(10**6, "points of a recorded trajectory (--duration × --rate)")
+TASK_SECONDS = Limit(100.0, "duration of a task (s): its last waypoint's t − its first's")
+MAGNITUDE = Limit(1e12, "|value| of a spec's number, a payload or a swept value, in SI units")
+IN_FLIGHT_CHUNKS = Limit(4, "chunks queued per worker process at once (the rest are drawn as workers free up)")
+# -- clocks -------------------------------------------------------------------------
+CLAIM_SECONDS = Limit(10.0, "wall-clock seconds to read and judge one claim (then: undecided, too costly)")
+
+LIMITS: dict[str, Limit] = {name: value for name, value in globals().items() if isinstance(value, Limit)}
+
+# The largest |log2| of a number's magnitude: 2^1000 ≈ 1.07e301, so every number the estimates let through
+# converts to a float (an exact 10**330 in generated code would be an OverflowError, not a value).
+BINARY_EXPONENT = 1000
+assert BINARY_EXPONENT >= NUMBER_EXPONENT.value * math.log2(10) and 2.0 ** BINARY_EXPONENT < 1.8e308
+
+
+def cores() -> int:
+    """The cores this process may use: the most worker processes that can make a sweep faster."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def over(limit: Limit, count: float) -> bool:
+    """Whether ``count`` is past ``limit``."""
+    return count > limit.value
+
+
+def at_most(limit: Limit, count: float, noun: str) -> str | None:
+    """The problem ("12 000 waypoints (at most 10 000)") if ``count`` is past ``limit``, else None."""
+    if not over(limit, count):
+        return None
+    return f"{_count(count)} {noun} (at most {_count(limit.value)})"
+
+
+def _count(number: float) -> str:
+    if isinstance(number, int) or float(number).is_integer() and abs(number) < 1e15:
+        return f"{int(number):,}".replace(",", " ")
+    return f"{number:.3g}"
+
+
+class OutOfTime(BaseException):
+    """A piece of work ran past its wall-clock budget (a BaseException: no ``except Exception`` of a library
+    under the bench swallows it; :func:`deadline`'s caller catches it)."""
+
+    def __init__(self, seconds: float) -> None:
+        self.seconds = seconds
+        super().__init__(f"over {seconds:g} s")
+
+
+@contextmanager
+def deadline(seconds: float) -> Iterator[None]:
+    """Raise :class:`OutOfTime` in the block once ``seconds`` of wall-clock time have passed (SIGALRM, so in the
+    main thread only; elsewhere, or inside another deadline, the block runs unbounded). Pure-Python work such as
+    sympy's stops at its next bytecode; a single native call (a bounded-size big-integer product) first ends."""
+    usable = (hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+              and signal.getitimer(signal.ITIMER_REAL)[0] == 0)
+    if not usable:
+        yield
+        return
+
+    def expire(signum: int, frame: object) -> None:
+        raise OutOfTime(seconds)
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
