@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import os
 import stat
+import tomllib
 from pathlib import Path
 
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
 MAX_TEXT_BYTES = 16 << 20  # a spec, claims or problem file: 16 MiB
@@ -41,3 +43,21 @@ def read_text(path: Path, what: str, limit: int = MAX_TEXT_BYTES) -> str:
     if len(data) > limit:
         raise BenchInputError(path, f"over {limit >> 20} MiB: too large for a {what}")
     return data.decode("utf-8")
+
+
+def parse_toml(text: str, path: Path | str) -> dict:
+    """A TOML document whose tables and arrays nest at most TOML_DEPTH deep (tomllib recurses per level, and so
+    does every reader after it); TOMLDecodeError passes to the caller."""
+    deep = f"tables and arrays nested too deeply (at most {int(budgets.TOML_DEPTH)} levels)"
+    try:
+        raw = tomllib.loads(text)
+    except RecursionError:
+        raise BenchInputError(path, deep) from None
+    level: list[tuple[object, int]] = [(raw, 1)]
+    while level:
+        value, depth = level.pop()
+        if depth > budgets.TOML_DEPTH.value:
+            raise BenchInputError(path, deep)
+        items = value.values() if isinstance(value, dict) else value if isinstance(value, list) else ()
+        level.extend((v, depth + 1) for v in items if isinstance(v, (dict, list)))
+    return raw

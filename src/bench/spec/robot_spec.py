@@ -24,9 +24,10 @@ from pathlib import Path
 import numpy as np
 import sympy
 
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
-from bench.spec.expressions import UnsafeCode, check_name, evaluate, parse_expression
-from bench.spec.files import read_text, refuse_special
+from bench.spec.expressions import UnsafeCode, check_name, evaluate, nodes, parse_expression
+from bench.spec.files import parse_toml, read_text, refuse_special
 from bench.spec.locations import key_line
 from bench.spec.schema import Place, children, names, unknown_keys
 
@@ -283,7 +284,7 @@ def read_toml(path: Path) -> tuple[str, dict]:
     """A TOML file's text and tables; unreadable or malformed is bad input naming the file."""
     try:
         text = read_text(path, "spec")
-        return text, tomllib.loads(text)
+        return text, parse_toml(text, path)
     except tomllib.TOMLDecodeError as exc:
         raise BenchInputError(path, f"TOML syntax error: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -306,6 +307,9 @@ def read_with_base(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     base_name = raw.pop("extends", None)
     if base_name is None:
         return raw
+    if len(seen) + 2 > budgets.EXTENDS.value:
+        raise BenchInputError(seen[0], f"extends: a chain of more than {int(budgets.EXTENDS)} specs "
+                                       f"(at most {int(budgets.EXTENDS)}), the last one read {path}")
     if not isinstance(base_name, str):
         raise BenchInputError(path, "extends: expected the path of a spec file")
     base_path = beside(path, base_name)  # as messages show it: relative if the spec's path is
@@ -503,7 +507,12 @@ class _Parser:
         return f"{self.src}:{found[0]}" if found else self.src  # not found: escaped, or from the spec it extends
 
     def num(self, value: object, where: str) -> float:
-        return evaluate(self.expr(value, where), {self.symbols[k]: v for k, v in self.values.items()}, self.src, where)
+        """A number of the spec, within MAGNITUDE: 1e300 kg would overflow the dynamics' products."""
+        number = evaluate(self.expr(value, where), {self.symbols[k]: v for k, v in self.values.items()}, self.src, where)
+        if budgets.over(budgets.MAGNITUDE, abs(number)):
+            raise BenchInputError(self.located(value, where), f"{where}: {number:.3g} is out of range "
+                                                              f"(|value| at most {budgets.MAGNITUDE.value:g} in SI units)")
+        return number
 
     def vector(self, value: object, length: int, where: str) -> list[object]:
         if value is None:
@@ -641,15 +650,23 @@ class _Parser:
 
     def parse_parameters(self, table: dict) -> None:
         self.definitions: dict[str, sympy.Expr] = {}
+        if problem := budgets.at_most(budgets.PARAMETERS, len(table), "parameters"):
+            raise self.fail(f"parameters: {problem}")
+        written_out: dict[sympy.Basic, int] = {}  # each parameter's size with the ones it uses written out
         for key, value in table.items():
             try:
                 check_name(key)
             except UnsafeCode as exc:
                 raise self.fail(f"parameters.{key}: not a valid symbol name: {exc}") from None
             expr = self.expr(value, f"parameters.{key}")
+            if (size := nodes(expr, written_out)) > budgets.EXPRESSION_NODES.value:  # before anything substitutes it
+                raise BenchInputError(self.located(value, f"parameters.{key}"),
+                                      f"parameters.{key}: {size:,} nodes with the parameters it uses written out "
+                                      f"(at most {int(budgets.EXPRESSION_NODES):,})")
             self.values[key] = self.num(value, f"parameters.{key}")
             self.symbols[key] = sympy.Symbol(key, real=True)
             self.definitions[key] = expr
+            written_out[self.symbols[key]] = size
 
     def parse_dh_row(self, row: dict, i: int, n: int, where: str | None = None) -> DHRow:
         main = where is None
