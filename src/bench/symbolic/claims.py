@@ -46,9 +46,10 @@ import numpy as np
 import sympy
 
 from bench.engine.mujoco_arm import MujocoArm
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
-from bench.spec.files import read_text
-from bench.spec.expressions import FUNCTIONS, UnsafeCode, check_name, parse_expression, shown
+from bench.spec.files import parse_toml, read_text
+from bench.spec.expressions import FUNCTIONS, UnsafeCode, bounded_diff, check_name, nodes, parse_expression, shown
 from bench.spec.locations import key_line
 from bench.spec.robot_spec import CONVENTIONS, Body, DHRow, RobotSpec, load_spec
 from bench.spec.schema import children, names, unknown_keys
@@ -111,6 +112,30 @@ class Context:
             expr = new
         return expr
 
+    def bounded(self, expr: sympy.Expr) -> sympy.Expr:
+        """``expr``, if its size with the special case and the derived parameters written out is within
+        EXPRESSION_NODES (estimated before they are substituted), else OverBudget."""
+        if (size := nodes(expr, self.written_out)) > budgets.EXPRESSION_NODES.value:
+            raise OverBudget(f"{size:,} nodes with the context's substitutions and derived parameters written out "
+                             f"(at most {int(budgets.EXPRESSION_NODES):,})")
+        return expr
+
+    @cached_property
+    def written_out(self) -> dict[sympy.Basic, int]:
+        """The size of each substituted symbol written out, its replacements' replacements included (each
+        definition uses earlier ones only; a cycle is cut at one node)."""
+        replacements = {**self.definitions, **self.substitute}
+        sizes: dict[sympy.Basic, int] = {}
+        def size(symbol: sympy.Basic) -> int:
+            if symbol not in sizes:
+                sizes[symbol] = 1  # while it is being sized: a cycle counts once
+                sizes[symbol] = nodes(replacements[symbol], {s: size(s) for s in replacements[symbol].free_symbols
+                                                            if s in replacements})
+            return sizes[symbol]
+        for symbol in replacements:
+            size(symbol)
+        return sizes
+
     def truth(self, quantity: str) -> Derived:
         return self.derivations.get(quantity)
 
@@ -125,6 +150,10 @@ class Context:
             printed[:] = [substituted(e, self, derived.family) for e in derived.exprs]
             self.truths[quantity] = (judged.reshape(derived.shape), printed.reshape(derived.shape))
         return self.truths[quantity]
+
+
+class OverBudget(ValueError):
+    """A claim whose work, estimated before it is done, is past a budget of :mod:`bench.spec.budgets`."""
 
 
 @dataclass(frozen=True)
@@ -202,7 +231,7 @@ def read_toml(path: Path, what: str) -> tuple[str, dict]:
     """The text and the TOML of one file; bad input names the file."""
     try:
         text = read_text(path, what)
-        return text, tomllib.loads(text)
+        return text, parse_toml(text, path)
     except FileNotFoundError:
         raise BenchInputError(path, f"no such {what}") from None
     except IsADirectoryError:
@@ -268,9 +297,10 @@ class ClaimsParser:
     with one claim is recorded in :attr:`errors` and that claim is skipped, the others are judged.
     """
 
-    def __init__(self, path: Path, problem: Problem | None = None) -> None:
+    def __init__(self, path: Path, problem: Problem | None = None, seconds: float = budgets.CLAIM_SECONDS.value) -> None:
         self.path = path
         self.problem = problem
+        self.seconds = seconds
         self.text, self.raw = read_toml(path, "claims file")
         self.lines = self.text.splitlines()
         self.matching: dict[str, list[int]] = {}
@@ -330,12 +360,14 @@ class ClaimsParser:
         raw_claims = self.raw.get("claims")
         if not isinstance(raw_claims, list) or not raw_claims or not all(isinstance(c, dict) for c in raw_claims):
             raise BenchInputError(self.path, "no claims: expected [[claims]] blocks")
+        if problem := budgets.at_most(budgets.CLAIMS, len(raw_claims), "[[claims]] blocks"):
+            raise BenchInputError(self.path, problem)
         out = []
         for i, c in enumerate(raw_claims):
             try:
                 if i in self.claim_problems:
                     raise self.claim_problems[i]
-                out.append(self.claim(i, c))
+                out.append(self.claim_within(i, c))
             except BenchInputError as exc:
                 target = (c["arm"], c["entry"].replace(" ", "")) if isinstance(c.get("arm"), str) and isinstance(c.get("entry"), str) else None
                 line = exc.source.rpartition(":")[2]
@@ -348,6 +380,18 @@ class ClaimsParser:
     def key_at(self, index: int, key: str) -> str:
         """FILE:LINE of a key of the index-th claim (its header line when not certain)."""
         return self.at(key_line(self.text, (("claims", index),), key) or self.header_line(index))
+
+    def claim_within(self, index: int, raw: dict) -> Claim:
+        """:meth:`claim` within the wall-clock budget per claim; past it, or past an estimate, bad input."""
+        try:
+            with budgets.deadline(self.seconds):
+                return self.claim(index, raw)
+        except budgets.OutOfTime:
+            problem = f"too costly to read (over {self.seconds:g} s, the budget per claim)"
+        except OverBudget as exc:
+            problem = f"too costly to read: {exc}"
+        label = raw.get("label", raw.get("entry", f"claims[{index + 1}]"))
+        raise BenchInputError(self.key_at(index, "claim"), f"{label}: {problem}")
 
     def claim(self, index: int, raw: dict) -> Claim:
         line = self.header_line(index)
@@ -391,7 +435,7 @@ class ClaimsParser:
         out = np.empty(shape, dtype=object)
         for index in np.ndindex(*shape):
             label = entry + (f"[{','.join(str(i + 1) for i in index)}]" if shape else "")
-            out[index] = context.special(expression(array[index], context.names, where, label))
+            out[index] = context.special(context.bounded(expression(array[index], context.names, where, label)))
         return out
 
 
@@ -496,6 +540,8 @@ class ContextBuilder:
         params = table.get("parameters", [])
         if not isinstance(params, list) or not all(isinstance(p, str) for p in params):
             raise BenchInputError(where, f"arms.{name}.parameters: expected a list of symbol names")
+        if problem := budgets.at_most(budgets.PARAMETERS, len(params), "parameters"):
+            raise BenchInputError(where, f"arms.{name}.parameters: {problem}")
         for p in params:
             try:
                 check_name(p)
@@ -557,7 +603,10 @@ def finish_context(name: str, where: str, derivations: Derivations, spec: RobotS
     n = derivations.chain.n
     q, qd, qdd = joint_symbols(n), joint_symbols(n, "qd"), joint_symbols(n, "qdd")
     joints = {s.name: s for s in (*q, *qd, *qdd)}
-    names: dict[str, object] = joints | symbols | {"diff": sympy.diff}
+    names: dict[str, object] = joints | symbols | {"diff": bounded_diff}
+    for key in ("substitute", "names"):
+        if problem := budgets.at_most(budgets.PARAMETERS, len(table.get(key, {})), "entries"):
+            raise BenchInputError(at(key), f"arms.{name}.{key}: {problem}")
     substitute = {}
     for key, value in table.get("substitute", {}).items():
         if key not in symbols:
@@ -644,9 +693,23 @@ class Judge:
     """Decides claims exactly (the canonical harmonic form); random states and parameter values only
     for the counter-example and the hints."""
 
-    def __init__(self, samples: int = SAMPLES, seed: int = 0) -> None:
+    def __init__(self, samples: int = SAMPLES, seed: int = 0, seconds: float = budgets.CLAIM_SECONDS.value) -> None:
         self.samples = samples
         self.seed = seed
+        self.seconds = seconds
+
+    def judge_within(self, claim: Claim) -> ClaimResult:
+        """:meth:`judge` within the wall-clock budget per claim (the bench's own derivation of the quantity, done
+        once per context and cached, before the clock starts); past it the claim is undecided, too costly."""
+        claim.context.truth_arrays(claim.quantity)
+        try:
+            with budgets.deadline(self.seconds):
+                return self.judge(claim)
+        except budgets.OutOfTime:
+            note = f"too costly: not decided within {self.seconds:g} s (the budget per claim)"
+        except OverBudget as exc:
+            note = f"too costly: {exc}"
+        return ClaimResult(claim, UNDECIDED, 0, 0.0, exact=False, notes=[note])
 
     def judge(self, claim: Claim) -> ClaimResult:
         context = claim.context
@@ -1053,7 +1116,7 @@ def check_file(path: Path, judge: Judge, problem: Problem | None = None) -> File
     """Judge one file; a bad claim fails that claim, a bad file is reported in :attr:`FileReport.error`."""
     report = FileReport(path, path.stem, problem=problem)
     try:
-        parser = ClaimsParser(path, problem)
+        parser = ClaimsParser(path, problem, judge.seconds)
         report.student = parser.student
         claims = parser.claims()
     except BenchInputError as exc:
@@ -1063,7 +1126,7 @@ def check_file(path: Path, judge: Judge, problem: Problem | None = None) -> File
             report.marks = [Mark(r, False, "unattempted (the file was not judged)") for r in problem.required]
         return report
     report.errors = parser.errors
-    report.results = [judge.judge(c) for c in claims]
+    report.results = [judge.judge_within(c) for c in claims]
     if problem is not None:
         grade(report, problem)
     return report
@@ -1086,10 +1149,12 @@ def claim_files(paths: list[str | Path]) -> list[Path]:
 
 
 def check_files(paths: list[str | Path], problem: str | Path | None = None, samples: int = SAMPLES,
-                seed: int = 0) -> tuple[list[FileReport], dict[str, str], Problem | None]:
-    """Judge many files in one process (a class): per file its report; the contexts' provenance."""
+                seed: int = 0, seconds: float = budgets.CLAIM_SECONDS.value
+                ) -> tuple[list[FileReport], dict[str, str], Problem | None]:
+    """Judge many files in one process (a class): per file its report; the contexts' provenance. Each claim
+    is read and judged within ``seconds`` of wall-clock time (see :meth:`Judge.judge_within`)."""
     loaded = load_problem(problem) if problem is not None else None
-    judge = Judge(samples, seed)
+    judge = Judge(samples, seed, seconds)
     reports = [check_file(p, judge, loaded) for p in claim_files(paths)]
     return reports, provenance([r.claim for rep in reports for r in rep.results]), loaded
 
@@ -1170,4 +1235,4 @@ def check(path: str | Path, samples: int = SAMPLES, seed: int = 0) -> tuple[list
     """Judge every claim of a claims file; also returns each context's provenance (bad input raises)."""
     claims = load_claims(path)
     judge = Judge(samples, seed)
-    return [judge.judge(c) for c in claims], provenance(claims)
+    return [judge.judge_within(c) for c in claims], provenance(claims)

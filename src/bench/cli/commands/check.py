@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING
 from bench.cli import terminal
 from bench.cli.terminal import visible
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import positive, seed
+from bench.cli.commands.arguments import positive, positive_number, seed
+from bench.spec.budgets import CLAIM_SECONDS
 from bench.symbolic.conventions import CONVENTION
 
 if TYPE_CHECKING:
@@ -41,6 +42,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     p.add_argument("--samples", type=positive, default=defaults.CLAIM_SAMPLES,
                    help=f"random states and parameter sets for counter-examples and hints (default {defaults.CLAIM_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
+    p.add_argument("--claim-seconds", type=positive_number, default=CLAIM_SECONDS.value, metavar="S",
+                   help=f"wall-clock budget to read and judge one claim; past it the claim is undecided, too costly "
+                        f"(default {CLAIM_SECONDS.value:g})")
     p.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")
     p.set_defaults(run=run)
 
@@ -152,7 +156,8 @@ def run(args: argparse.Namespace) -> int:
         step("deriving and judging")
         from bench.symbolic.claims import check_files
 
-        reports, provenance, problem = check_files(args.claims, args.problem, samples=args.samples, seed=args.seed)
+        reports, provenance, problem = check_files(args.claims, args.problem, samples=args.samples, seed=args.seed,
+                                                   seconds=args.claim_seconds)
     many = len(reports) > 1 or problem is not None
     bad = [r for r in reports if r.error is not None or r.errors]
     failed = [r for rep in reports for r in rep.results if not r.holds]
