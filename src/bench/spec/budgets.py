@@ -20,6 +20,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 
+def cores() -> int:
+    """The cores this process may use: the most worker processes that can make a sweep faster."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
 @dataclass(frozen=True)
 class Limit:
     """One budget: its value and what it counts."""
@@ -54,11 +59,11 @@ PATH_STEPS = Limit(100_000, "steps of a singularity path ([singularities.path] s
 TRAJECTORY_POINTS = Limit(10**6, "points of a recorded trajectory (--duration × --rate)")
 TASK_SECONDS = Limit(100.0, "duration of a task (s): its last waypoint's t − its first's")
 MAGNITUDE = Limit(1e12, "|value| of a spec's number, a payload or a swept value, in SI units")
+WORKERS = Limit(max(4, 2 * cores()), "worker processes (twice the cores this process may use, at least 4)")
 IN_FLIGHT_CHUNKS = Limit(4, "chunks queued per worker process at once (the rest are drawn as workers free up)")
 # -- clocks -------------------------------------------------------------------------
 CLAIM_SECONDS = Limit(10.0, "wall-clock seconds to read and judge one claim (then: undecided, too costly)")
 
-LIMITS: dict[str, Limit] = {name: value for name, value in globals().items() if isinstance(value, Limit)}
 
 # The largest |log2| of a number's magnitude: 2^1000 ≈ 1.07e301, so every number the estimates let through
 # converts to a float (an exact 10**330 in generated code would be an OverflowError, not a value).
@@ -66,9 +71,7 @@ BINARY_EXPONENT = 1000
 assert BINARY_EXPONENT >= NUMBER_EXPONENT.value * math.log2(10) and 2.0 ** BINARY_EXPONENT < 1.8e308
 
 
-def cores() -> int:
-    """The cores this process may use: the most worker processes that can make a sweep faster."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+LIMITS: dict[str, Limit] = {name: value for name, value in globals().items() if isinstance(value, Limit)}
 
 
 def over(limit: Limit, count: float) -> bool:

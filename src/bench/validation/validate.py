@@ -8,12 +8,13 @@ This is the Python API the CLI is a thin layer over::
 
 from __future__ import annotations
 
+import itertools
 import multiprocessing
-import os
 import signal
 import threading
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ from bench.analytic import kernels
 from bench.analytic.arm import AnalyticArm
 from bench.analytic.closed_forms import closed_forms_for
 from bench.engine.mujoco_arm import MujocoArm
+from bench.spec import budgets
 from bench.spec.robot_spec import RobotSpec, load_spec
 from bench.spec.states import States
 from bench.validation.compare import Check, Comparison
@@ -144,7 +146,7 @@ def comparison_for_providers(spec: RobotSpec) -> Comparison:
 
 def default_workers() -> int:
     """Worker processes for a long sweep: one per core this process may use."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return budgets.cores()
 
 
 def validate_spec(spec: RobotSpec, samples: int = DEFAULT_SAMPLES, seed: int = DEFAULT_SEED,
@@ -265,10 +267,10 @@ def _sweep_in_processes(spec: RobotSpec, samples: int, seed: int, workers: int,
     context = multiprocessing.get_context(START_METHOD)
     comparison = comparison_for_providers(spec)
     done, total = 0, samples + len(spec.states) + 1
+    workers = min(workers, chunk_count(samples) + 1)  # no process without a chunk to compare
     with ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker, initargs=(spec, samples, seed)) as pool:
         try:
-            with _sigint_held():  # every chunk is submitted here, which starts the workers
-                results = pool.map(_compare_chunk, range(-1, chunk_count(samples)))
+            results = _in_order(pool, range(-1, chunk_count(samples)), workers * int(budgets.IN_FLIGHT_CHUNKS))
             for size, checks in results:
                 comparison.merge(checks)
                 done += size
@@ -278,6 +280,23 @@ def _sweep_in_processes(spec: RobotSpec, samples: int, seed: int, workers: int,
             pool.shutdown(wait=True, cancel_futures=True)  # (wait=False could drop the cancel: a hang)
             raise
     return comparison
+
+
+def _in_order(pool: ProcessPoolExecutor, indices: Iterable[int], window: int
+              ) -> Iterator[tuple[int, dict[tuple[str, str, str], Check]]]:
+    """The chunks compared by the pool, in chunk order, at most ``window`` queued at once: the next chunk is
+    submitted as one is taken, so memory stays flat however many chunks a sweep has (pool.map queues them all)."""
+    pending: deque[Future] = deque()
+    chunks = iter(indices)
+    def submit(count: int) -> None:
+        with _sigint_held():  # a submit can start a worker (see _sigint_held)
+            for index in itertools.islice(chunks, count):
+                pending.append(pool.submit(_compare_chunk, index))
+    submit(window)
+    while pending:
+        result = pending.popleft().result()
+        submit(1)
+        yield result
 
 
 def validate(arms: str | Path | Iterable[str | Path], samples: int = DEFAULT_SAMPLES, seed: int = DEFAULT_SEED,

@@ -17,25 +17,36 @@ from collections.abc import Callable
 from pathlib import Path
 
 from bench.outputs import checked_output_file, checked_output_folder
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
 
-def integer_at_least(low: int) -> Callable[[str], int]:
-    """An integer >= ``low``."""
+def integer_at_least(low: int, limit: budgets.Limit | None = None, noun: str = "") -> Callable[[str], int]:
+    """An integer >= ``low`` (and within ``limit``, a budget of :mod:`bench.spec.budgets`, counting ``noun``)."""
     def parse(text: str) -> int:
         try:
-            value = int(text)
+            value = int(text) if len(text) <= 30 else int("x")  # int() of a million digits is slow: no count has 30
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected an integer, got {clip(text)!r}") from None
         if value < low:
             raise argparse.ArgumentTypeError(f"must be >= {low}, got {value}")
+        if limit is not None and (problem := budgets.at_most(limit, value, noun)):
+            raise argparse.ArgumentTypeError(f"{problem}: {limit.what}")
         return value
     return parse
+
+
+def clip(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[:limit] + "…"
 
 
 non_negative = integer_at_least(0)
 positive = integer_at_least(1)
 seed = integer_at_least(0)  # numpy's generators take non-negative seeds
+streamed_samples = integer_at_least(0, budgets.SAMPLES, "samples")  # swept in chunks: time, not memory
+held_samples = integer_at_least(0, budgets.HELD_SAMPLES, "samples")  # every state held at once
+workers = integer_at_least(1, budgets.WORKERS, "workers")
+
 
 
 def finite_number(positive_only: bool) -> Callable[[str], float]:
@@ -46,7 +57,10 @@ def finite_number(positive_only: bool) -> Callable[[str], float]:
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
         if not math.isfinite(value) or value < 0 or (positive_only and value == 0):
-            raise argparse.ArgumentTypeError(f"must be a finite number {'>' if positive_only else '>='} 0, got {text}")
+            raise argparse.ArgumentTypeError(f"must be a finite number {'>' if positive_only else '>='} 0, got {clip(text)}")
+        if budgets.over(budgets.MAGNITUDE, value):
+            raise argparse.ArgumentTypeError(f"{value:.3g} is out of range (at most {budgets.MAGNITUDE.value:g}: "
+                                             f"{budgets.MAGNITUDE.what})")
         return value
     return parse
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from bench.cli import terminal
 from bench.cli.commands import defaults
 from bench.cli.commands.arguments import integer_at_least, non_negative_number, output_file, seed, vendor_spec
+from bench.spec.budgets import HELD_SAMPLES
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -26,7 +27,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     p.add_argument("models", nargs="+", type=Path, metavar="MODEL",
                    help="MJCF or URDF files, read with SPEC's [mapping] (its mjcf replaced); or per-model specs "
                         "(.toml) that extend SPEC and carry the model's own [mapping]")
-    p.add_argument("--samples", type=integer_at_least(1), default=defaults.AUDIT_SAMPLES,
+    p.add_argument("--samples", type=integer_at_least(1, HELD_SAMPLES, "samples"), default=defaults.AUDIT_SAMPLES,
                    help=f"sampled states for the alignment, the refit residual and the whole arm "
                         f"(default {defaults.AUDIT_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")

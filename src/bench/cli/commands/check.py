@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING
 from bench.cli import terminal
 from bench.cli.terminal import visible
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import positive, positive_number, seed
-from bench.spec.budgets import CLAIM_SECONDS
+from bench.cli.commands.arguments import integer_at_least, positive_number, seed
+from bench.spec.budgets import CLAIM_SECONDS, HELD_SAMPLES
 from bench.symbolic.conventions import CONVENTION
 
 if TYPE_CHECKING:
@@ -39,7 +39,7 @@ def register(commands: argparse._SubParsersAction) -> None:
                    help="write one row per file: " + ", ".join(GRADE_COLUMNS))
     p.add_argument("--hints-only", action="store_true",
                    help="for students: verdicts and hints, not the corrected expressions")
-    p.add_argument("--samples", type=positive, default=defaults.CLAIM_SAMPLES,
+    p.add_argument("--samples", type=integer_at_least(1, HELD_SAMPLES, "samples"), default=defaults.CLAIM_SAMPLES,
                    help=f"random states and parameter sets for counter-examples and hints (default {defaults.CLAIM_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
     p.add_argument("--claim-seconds", type=positive_number, default=CLAIM_SECONDS.value, metavar="S",

@@ -7,7 +7,7 @@ that own them; ``tests/test_cli_startup.py`` checks that each equals its owner's
 
 from __future__ import annotations
 
-import os
+from bench.spec.budgets import cores
 
 SAMPLES = 1000  # bench.validation.validate.DEFAULT_SAMPLES
 SEED = 0  # bench.validation.validate.DEFAULT_SEED
@@ -28,7 +28,7 @@ AUDIT_TOL = 1e-9  # bench.studies.audit.DEFAULT_TOL
 
 def workers() -> int:
     """bench.validation.validate.default_workers(): one process per core this process may use."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return cores()
 
 
 # (this module's name, the owner module, the owner's name): what the test compares

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 from bench.cli import terminal
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import arm, non_negative, seed
+from bench.cli.commands.arguments import arm, held_samples, seed
 
 if TYPE_CHECKING:
     from bench.symbolic.derive import DerivedResult
@@ -40,7 +40,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     style.add_argument("--latex", action="store_true", help="print LaTeX")
     style.add_argument("--text", action="store_true", help="print plain text (the default)")
     style.add_argument("--json", action="store_true", help="print a machine-readable document on stdout")
-    p.add_argument("--samples", type=non_negative, default=defaults.DERIVE_SAMPLES,
+    p.add_argument("--samples", type=held_samples, default=defaults.DERIVE_SAMPLES,
                    help=f"random states to validate at (default {defaults.DERIVE_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.DERIVE_SEED, help=f"sampling seed (default {defaults.DERIVE_SEED})")
     p.set_defaults(run=run)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 from bench.cli import terminal
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import arm, non_negative, seed, shipped_arms
+from bench.cli.commands.arguments import arm, held_samples, seed, shipped_arms
 
 if TYPE_CHECKING:
     from bench.mutation.run import MutationReport
@@ -21,7 +21,7 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "every mutation is detected with the right quantity failing first, or changes no "
                                         "compared quantity (computed, not argued) and is not detected; 1 otherwise.")
     p.add_argument("arms", nargs="*", type=arm, metavar="ARM", help="arm names or spec.toml paths; default: every arm")
-    p.add_argument("--samples", type=non_negative, default=defaults.MUTATION_SAMPLES,
+    p.add_argument("--samples", type=held_samples, default=defaults.MUTATION_SAMPLES,
                    help=f"random states per mutated arm (default {defaults.MUTATION_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
     p.add_argument("--only", nargs="+", metavar="NAME", help="run only these mutations")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bench.cli import terminal
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import arm, non_negative, output_file, seed
+from bench.cli.commands.arguments import arm, held_samples, output_file, seed
 from bench.cli.commands.recording_options import add_recording_options, options_from
 from bench.spec.errors import BenchInputError
 
@@ -19,7 +19,7 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "exit 0 if every check passes, 1 if one fails.")
     p.add_argument("arm", type=arm, metavar="ARM", help="arm name (see bench validate --list) or spec.toml path")
     add_recording_options(p)
-    p.add_argument("--samples", type=non_negative, default=defaults.SAMPLES,
+    p.add_argument("--samples", type=held_samples, default=defaults.SAMPLES,
                    help=f"random validation states (default {defaults.SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
     p.add_argument("-o", "--output", type=rrd_file, metavar="FILE.rrd", help="output file (default ARM.rrd)")
@@ -40,9 +40,10 @@ def run(args: argparse.Namespace) -> int:
     from bench.spec.robot_spec import load_spec
 
     spec = load_spec(args.arm)
+    options = options_from(args)  # checked before any work
     output = args.output or Path(f"{spec.name}.rrd")
     with terminal.progress_bar("recording") as progress:
-        report = record_spec(spec, output, options_from(args), progress)
+        report = record_spec(spec, output, options, progress)
     failures = report.failures()
     status = "all checks pass" if report.passed else (
         f"{terminal.plural(len(failures), 'check')} {terminal.verb(len(failures), 'fails', 'fail')}: {', '.join(failures)}")

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 from bench.cli import terminal
 from bench.cli.commands import defaults
 from bench.cli.commands.arguments import arm, integer_at_least, output_file, seed
+from bench.spec.budgets import HELD_SAMPLES
 
 if TYPE_CHECKING:
     from bench.studies.singularities import SingularityReport
@@ -24,7 +25,7 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "manipulability and condition number along a path through a singularity.")
     p.add_argument("arm", type=arm, metavar="ARM",
                    help="arm name or spec.toml path (its [singularities] table states families, task rows, a path)")
-    p.add_argument("--samples", type=integer_at_least(MIN_SAMPLES), default=defaults.SAMPLES,
+    p.add_argument("--samples", type=integer_at_least(MIN_SAMPLES, HELD_SAMPLES, "samples"), default=defaults.SAMPLES,
                    help=f"random states, at least {MIN_SAMPLES} (default {defaults.SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
     p.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")

@@ -13,12 +13,13 @@ from bench.cli.commands import defaults
 from bench.cli.commands.arguments import (
     arm,
     arm_title,
-    non_negative,
+    held_samples,
     output_file,
     output_folder,
-    positive,
     seed,
     shipped_arms,
+    streamed_samples,
+    workers,
 )
 from bench.cli.commands.recording_options import DEFAULTS as RECORDING_DEFAULTS
 from bench.cli.commands.recording_options import add_recording_options, options_from
@@ -35,10 +36,10 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "at sampled states; exit 0 if every check passes, 1 if one fails.")
     p.add_argument("arms", nargs="*", type=arm, metavar="ARM",
                    help="arm names (see --list) or spec.toml paths; default: every arm")
-    p.add_argument("--samples", type=non_negative, default=defaults.SAMPLES,
+    p.add_argument("--samples", type=streamed_samples, default=defaults.SAMPLES,
                    help=f"random states per arm (default {defaults.SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
-    p.add_argument("--workers", type=positive, default=defaults.workers(),
+    p.add_argument("--workers", type=workers, default=defaults.workers(),
                    help="processes for long sweeps (default: one per core; the report does not depend on it)")
     p.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")
     p.add_argument("--junit", type=output_file("JUnit XML"), metavar="FILE.xml",
@@ -70,6 +71,8 @@ def run(args: argparse.Namespace) -> int:
     if args.record is None and recording_options_given:
         verb = "apply" if len(recording_options_given) > 1 else "applies"
         raise BenchInputError("bench validate", f"{', '.join(recording_options_given)} {verb} only with --record DIR")
+    if args.align or args.mjcf is not None or args.record is not None:  # these hold every state at once
+        held_samples(str(args.samples))
     if args.align or args.mjcf is not None:
         return run_on_specs(args, arms)
     from bench.validation.validate import validate
