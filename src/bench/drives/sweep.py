@@ -12,6 +12,7 @@ A variant that does not use a swept parameter is computed once.
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -20,6 +21,7 @@ import sympy
 
 from bench.drives.tasks import Path
 from bench.drives.variants import DriveResult, drive
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 from bench.spec.robot_spec import RobotSpec, load_spec_at
 
@@ -54,6 +56,8 @@ class Vary:
             raise ValueError(f"expected numbers in NAME=START:STOP:STEPS (STEPS an integer), got {text!r}") from None
         if not (np.isfinite(start) and np.isfinite(stop)) or steps < 2 or steps > 1001 or start == stop:
             raise ValueError(f"{text!r}: START and STOP finite and different, 2 <= STEPS <= 1001")
+        if budgets.over(budgets.MAGNITUDE, max(abs(start), abs(stop))):
+            raise ValueError(f"{text!r}: START and STOP within ±{budgets.MAGNITUDE.value:g} ({budgets.MAGNITUDE.what})")
         return cls(name.strip(), start, stop, steps)
 
 
@@ -94,6 +98,8 @@ def check_sweep(specs: list[RobotSpec], varies: list[Vary]) -> dict[str, list[st
     if len(varies) > MAX_PARAMETERS:
         raise BenchInputError("--vary", f"at most {MAX_PARAMETERS} parameters (a grid of two), got {len(varies)}")
     names = [v.name for v in varies]
+    if problem := budgets.at_most(budgets.GRID_POINTS, math.prod(v.steps for v in varies), "points"):
+        raise BenchInputError("--vary", f"a grid of {' × '.join(str(v.steps) for v in varies)} = {problem}")
     if len(set(names)) != len(names):
         raise BenchInputError("--vary", f"a parameter swept twice: {', '.join(names)}")
     uses: dict[str, list[str]] = {}
@@ -145,7 +151,12 @@ def run_sweep(specs: list[RobotSpec], paths: list[Path], varies: list[Vary], pay
             continue
         row = []
         for point in grid:
-            at = load_spec_at(spec.path, {k: v for k, v in point.items() if k in uses[spec.name]})
+            values = {k: v for k, v in point.items() if k in uses[spec.name]}
+            try:
+                at = load_spec_at(spec.path, values)
+            except BenchInputError as exc:  # r_cw = 0 where m_cw = (…)/r_cw: the point is the bad input
+                at_point = ", ".join(f"{k} = {v:g}" for k, v in values.items())
+                raise BenchInputError("--vary", f"at {at_point}: {exc}") from None
             row.append(drive(at, path, payload))
             done += 1
             if progress:

@@ -26,6 +26,7 @@ import numpy as np
 
 from bench.analytic.dh import DHTable, frame_transforms
 from bench.analytic.jacobian import point_jacobian
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 from bench.spec.locations import key_line
 from bench.spec.robot_spec import RobotSpec, read_toml
@@ -136,6 +137,11 @@ class Waypoints:
                     waypoint_at={int(np.searchsorted(t, w)): i for i, w in enumerate(self.t)})
 
 
+def _within(number: float) -> bool:
+    """A finite number within MAGNITUDE (SI units)."""
+    return math.isfinite(number) and not budgets.over(budgets.MAGNITUDE, abs(number))
+
+
 def load_task(path: FilePath) -> Waypoints:
     """Read a task file; any problem is bad input naming FILE:LINE and the key (strict keys)."""
     text, raw = read_toml(path)
@@ -154,6 +160,8 @@ def load_task(path: FilePath) -> Waypoints:
         raise fail((), "", "waypoints: missing or not an array of tables ([[waypoints]] with t and p)")
     if len(rows) < 2:
         raise fail((), "", f"waypoints: a task needs at least 2 waypoints, got {len(rows)}")
+    if problem := budgets.at_most(budgets.WAYPOINTS, len(rows), "waypoints"):
+        raise fail((), "", f"waypoints: {problem}")
     times, points, labels = [], [], []
     for i, row in enumerate(rows):
         steps, label = (("waypoints", i),), f"waypoints[{i + 1}]"
@@ -168,10 +176,10 @@ def load_task(path: FilePath) -> Waypoints:
             if key not in row:
                 raise fail(steps, "", f"{label}.{key}: missing")
         t, p = row["t"], row["p"]
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not _within(t):
             raise fail(steps, "t", f"{label}.t: expected a finite number of seconds, got {t!r}")
         if (not isinstance(p, list) or len(p) not in (2, 3)
-                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in p)):
+                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and _within(c) for c in p)):
             raise fail(steps, "p", f"{label}.p: expected 2 (in the arm's plane) or 3 (in space) finite numbers in m, got {p!r}")
         if points and len(p) != len(points[0]):
             raise fail(steps, "p", f"{label}.p: {len(p)} coordinates, but waypoints[1] has {len(points[0])}")
@@ -179,6 +187,9 @@ def load_task(path: FilePath) -> Waypoints:
             raise fail(steps, "t", f"{label}.t: {t:g} s is not after waypoints[{i}]'s {times[-1]:g} s")
         times.append(float(t))
         points.append([float(c) for c in p])
+    if budgets.over(budgets.TASK_SECONDS, times[-1] - times[0]):
+        raise fail((("waypoints", len(rows) - 1),), "t", f"waypoints: the task lasts {times[-1] - times[0]:.3g} s "
+                                                          f"(at most {budgets.TASK_SECONDS.value:g} s)")
     return Waypoints(path, np.array(times), np.array(points), tuple(labels))
 
 

@@ -394,7 +394,7 @@ def evaluate(expr: sympy.Expr, values: Mapping[sympy.Symbol, float], source: str
     """Evaluate an expression numerically; NaN, inf or a complex result is an error."""
     try:
         number = complex(expr.evalf(subs=dict(values)))
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError, ArithmeticError):  # ZeroDivisionError: 1/r_cw at r_cw = 0
         raise BenchInputError(source, f"{where}: {clipped(str(expr))} does not evaluate to a number") from None
     if number.imag != 0 or not math.isfinite(number.real):
         raise BenchInputError(source, f"{where}: {clipped(str(expr))} evaluates to {number}, not a finite real number")

@@ -70,8 +70,9 @@ from bench.analytic.arm import AnalyticArm
 from bench.analytic.dh import frame_transforms
 from bench.analytic.jacobian import point_jacobian
 from bench.engine.mujoco_arm import MujocoArm
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
-from bench.spec.expressions import parse_expression
+from bench.spec.expressions import clipped, parse_expression
 from bench.spec.robot_spec import RobotSpec
 
 TOL = 1e-12  # on-family σ_min, decoupling, factorization (relative to Hadamard's bound)
@@ -163,7 +164,10 @@ def load_singularities(spec: RobotSpec) -> SingularitySpec:
             raise BenchInputError(src, f"singularities.path: expected from and to, lists of {spec.n} joint values")
         ends = [np.array([spec.number(parse_expression(v, spec.symbols, src, "singularities.path"), "singularities.path")
                           for v in e]) for e in ends]
-        steps = int(path.get("steps", 41))
+        steps = path.get("steps", 41)
+        if isinstance(steps, bool) or not isinstance(steps, int) or steps < 2 or budgets.over(budgets.PATH_STEPS, steps):
+            raise BenchInputError(src, f"singularities.path.steps: expected an integer 2..{int(budgets.PATH_STEPS):,}, "
+                                       f"got {clipped(repr(steps), 20)} ({budgets.PATH_STEPS.what})")
     return SingularitySpec(tuple(families), frame, site, ends[0], ends[1], steps, task)
 
 
