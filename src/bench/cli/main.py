@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -23,6 +24,9 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
     from typing import NoReturn
 
+# numpy's floating-point warnings. The inputs are bounded (bench.spec.budgets: 1e12 in SI units) so that none
+# overflows; one that still does is a bug of the bench, one line and exit 3, never a report computed from inf.
+NUMPY_FLOATING = r"(overflow|invalid value|divide by zero|underflow) encountered"
 COMMAND_MODULES = ("validate", "record", "inspect", "singularities", "drives", "derive", "check", "mutate", "audit")
 
 
@@ -119,7 +123,9 @@ def run(argv: Sequence[str]) -> int:
         try:
             args = parse(argv)
             command = f"bench {args.command}"
-            code = args.run(args)
+            with warnings.catch_warnings():  # numpy's floating-point warnings never reach stderr:
+                warnings.filterwarnings("error", category=RuntimeWarning, message=NUMPY_FLOATING)  # an error, not a 'pass'
+                code = args.run(args)
             sys.stdout.flush()
             return code
         except BenchInputError as exc:

@@ -31,8 +31,8 @@ def register(commands: argparse._SubParsersAction) -> None:
                     "additive constant. A context's substitute applies to the bench's result and to the claim. With "
                     "--problem, the teacher's problem file holds the arms, special cases, names and required entries; "
                     "each student's file holds only [[claims]] against its contexts. Exit 0: every claim holds; 1: one "
-                    "does not (or cannot be decided); 2: bad input (every bad claim is one line on stderr, the other "
-                    "claims are still judged).")
+                    "does not (or cannot be decided); 2: bad input (one line on stderr per bad file: its first problem "
+                    "and the lines of the others; the other claims are still judged).")
     p.add_argument("claims", nargs="+", metavar="CLAIMS.toml", help="claims files, or folders of them (*.toml)")
     p.add_argument("--problem", metavar="PROBLEM.toml", help="grade the files against this problem file (the teacher's)")
     p.add_argument("--grades", metavar="FILE.csv", type=Path,
@@ -187,9 +187,21 @@ def run(args: argparse.Namespace) -> int:
         terminal.stderr.print(f"bench: warning: student '{terminal.visible(name)}' is named by {len(paths)} files "
                               f"({', '.join(map(terminal.visible, paths))}): one row each, to be told apart by the teacher",
                               markup=False, highlight=False, soft_wrap=True)
-    for rep in reports:  # bad input: one line each on stderr
-        if rep.error is not None:
-            terminal.stderr.print(f"bench: error: {terminal.visible(rep.error)}", markup=False, highlight=False, soft_wrap=True)
-        for e in rep.errors:
-            terminal.stderr.print(f"bench: error: {terminal.visible(e.error)}", markup=False, highlight=False, soft_wrap=True)
+    for line in error_lines(reports):
+        terminal.stderr.print(line, markup=False, highlight=False, soft_wrap=True)
     return 2 if bad else 1 if failed else 0
+
+
+def error_lines(reports: list[FileReport]) -> list[str]:
+    """Bad input, one line per bad file (as bench audit does per bad model): the file's first problem, and the
+    lines of its other bad claims (each is in the report too)."""
+    lines = []
+    for rep in reports:
+        first = rep.error if rep.error is not None else rep.errors[0].error if rep.errors else None
+        if first is None:
+            continue
+        others = [e.line for e in rep.errors if e.error is not first]
+        more = (f" (and {len(others)} more bad claim{'s' if len(others) > 1 else ''} in this file: "
+                f"line{'s' if len(others) > 1 else ''} {', '.join(map(str, others))})") if others else ""
+        lines.append(f"bench: error: {terminal.visible(first)}{more}")
+    return lines
