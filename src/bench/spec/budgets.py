@@ -15,6 +15,7 @@ import math
 import os
 import signal
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -88,7 +89,7 @@ def at_most(limit: Limit, count: float, noun: str) -> str | None:
 
 def _count(number: float) -> str:
     if isinstance(number, int) or float(number).is_integer() and abs(number) < 1e15:
-        return f"{int(number):,}".replace(",", " ")
+        return f"{int(number):,}"
     return f"{number:.3g}"
 
 
@@ -104,21 +105,24 @@ class OutOfTime(BaseException):
 @contextmanager
 def deadline(seconds: float) -> Iterator[None]:
     """Raise :class:`OutOfTime` in the block once ``seconds`` of wall-clock time have passed (SIGALRM, so in the
-    main thread only; elsewhere, or inside another deadline, the block runs unbounded). Pure-Python work such as
-    sympy's stops at its next bytecode; a single native call (a bounded-size big-integer product) first ends."""
-    usable = (hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
-              and signal.getitimer(signal.ITIMER_REAL)[0] == 0)
-    if not usable:
+    main thread only; elsewhere the block runs unbounded). Pure-Python work such as sympy's stops at its next
+    bytecode; a single native call (a big-integer product, bounded in size by the estimates) first ends. Inside
+    another deadline the inner one ends no later than the outer, which is re-armed with what is left of it."""
+    if not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
         yield
         return
+    outer = signal.getitimer(signal.ITIMER_REAL)[0]
+    start = time.monotonic()
 
     def expire(signum: int, frame: object) -> None:
         raise OutOfTime(seconds)
 
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    signal.setitimer(signal.ITIMER_REAL, min(seconds, outer) if outer else seconds)
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+        if outer:  # the outer deadline goes on (at once, if its time is up)
+            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-6))
