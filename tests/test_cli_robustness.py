@@ -249,8 +249,12 @@ def test_a_real_memory_error_is_one_line_exit_3(tmp_path: Path) -> None:
         limit = 3 * 2**30
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
-    run = subprocess.run([*COMMAND, "validate", "ur5", "--align", "--samples", "20000000"], capture_output=True, text=True,
-                         env=ENV, cwd=tmp_path, preexec_fn=cap, timeout=300, check=False)
+    # 2·10^7 states is past the budget of states held at once (bench.spec.budgets.HELD_SAMPLES: bad input, exit 2),
+    # so the budget is lifted here to reach the allocation itself.
+    lifted = ("import sys; from bench.spec import budgets; budgets.HELD_SAMPLES = budgets.Limit(10**9, 'lifted'); "
+              "from bench.cli.main import main; main()")
+    run = subprocess.run([sys.executable, "-c", lifted, "validate", "ur5", "--align", "--samples", "20000000"],
+                         capture_output=True, text=True, env=ENV, cwd=tmp_path, preexec_fn=cap, timeout=300, check=False)
     assert_one_line(run, 3, "bench: internal error in 'bench validate': MemoryError: ", "please report this bug")
     assert run.stdout == "" and os.listdir(tmp_path) == []
 

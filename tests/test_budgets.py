@@ -1,0 +1,275 @@
+"""Budgets (issue 25): every input that asks for too much work is bad input before the work, within 10 s and 2 GiB.
+
+Each hostile case has a twin, its benign counterpart just inside the limit, which must not be bad input: a
+test that passed because everything is refused would fail on the twin.
+
+* ``tests/data/hostile/budgets/NAME.toml`` and ``NAME.twin.toml``: small files, with a header ``# command:``
+  (the arguments, ``{file}`` for the case) and, for the hostile one, ``# expect:`` (text of the error line);
+* the big inputs (10^5 parameters, 2 000 claims, 2·10^4 waypoints, deep TOML, a long ``extends`` chain) are made
+  at run time in a temporary folder (:data:`GENERATED`);
+* options (:data:`OPTIONS`): ``--samples 10**12``, ``--workers 10000``, ``--duration 1e300`` …
+
+A hostile case runs the real command in its own process under ``RLIMIT_AS`` = 2 GiB: exit 2, exactly one stderr
+line ``bench: error: …`` naming the file or the option and containing the expectation, no traceback, < 10 s. A
+twin runs in this process (see :func:`test_bad_input.run_case`) and must end 0 or 1 with no error line.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import resource
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from test_bad_input import REPO, run_case
+
+from bench.spec import budgets
+
+HOSTILE = Path(__file__).parent / "data" / "hostile" / "budgets"
+CASES = sorted(p for p in HOSTILE.glob("*.toml") if not p.name.endswith(".twin.toml"))
+MEMORY = 2 << 30  # bytes of address space a hostile case may use
+SECONDS = 10.0
+
+
+def header(path: Path, key: str) -> str:
+    found = re.search(rf"^# {key}: (.+)$", path.read_text(), flags=re.MULTILINE)
+    assert found, f"{path.name}: no '# {key}:' line"
+    return found.group(1)
+
+
+def argv_of(path: Path) -> list[str]:
+    return [a.replace("{file}", str(path)) for a in header(path, "command").split()]
+
+
+def _limited() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY, MEMORY))
+
+
+def run_limited(argv: list[str], cwd: Path) -> tuple[int, str, str, float]:
+    """The real command in its own process, its address space limited to :data:`MEMORY`."""
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src"), "MUJOCO_GL": "disable", "OPENBLAS_NUM_THREADS": "1"}
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-m", "bench.cli.main", *argv], capture_output=True, text=True, env=env,
+                            cwd=cwd, timeout=60, preexec_fn=_limited)
+    return result.returncode, result.stdout, result.stderr, time.perf_counter() - start
+
+
+def assert_refused(argv: list[str], names: str, expect: str, cwd: Path) -> None:
+    code, out, err, seconds = run_limited(argv, cwd)
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 1, (code, err[-2000:])
+    assert lines[0].startswith("bench: error: ") and names in lines[0] and expect in lines[0], (names, expect, lines[0])
+    assert "Traceback" not in err + out
+    assert seconds < SECONDS, f"{seconds:.1f} s"
+    assert not any(cwd.iterdir()), "a file was left behind"
+
+
+def assert_accepted(argv: list[str], capsys, monkeypatch, tmp_path: Path) -> None:
+    code, out, err = run_case(argv, capsys, monkeypatch, tmp_path)
+    assert code in (0, 1), err
+    assert "bench: error" not in err and "Traceback" not in err and "Warning" not in err, err
+
+
+def test_every_case_has_a_twin_and_an_expectation() -> None:
+    assert len(CASES) >= 15
+    for case in CASES:
+        assert case.with_name(case.name.replace(".toml", ".twin.toml")).is_file(), case.name
+        header(case, "expect")
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.stem for c in CASES])
+def test_a_hostile_file_is_one_line_exit_2_within_budget(case: Path, tmp_path: Path) -> None:
+    assert_refused(argv_of(case), str(case), header(case, "expect"), tmp_path)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.stem for c in CASES])
+def test_its_twin_is_not_bad_input(case: Path, capsys, monkeypatch, tmp_path: Path) -> None:
+    twin = case.with_name(case.name.replace(".toml", ".twin.toml"))
+    assert_accepted(argv_of(twin), capsys, monkeypatch, tmp_path)
+
+
+# -- big inputs, made at run time ----------------------------------------------------
+def spec_with(parameters: int) -> str:
+    lines = "\n".join(f"p{i} = {i}" for i in range(parameters))
+    return f'extends = "{REPO / "models" / "elbow_direct.toml"}"\n\n[parameters]\n{lines}\n'
+
+
+def nested(depth: int) -> str:
+    """A task whose second waypoint's first coordinate is nested ``depth`` deep (1: a plain number)."""
+    inner = "[" * (depth - 1) + "1.1" + "]" * (depth - 1)
+    return f"[[waypoints]]\nt = 0\np = [0.9, 0.6]\n\n[[waypoints]]\nt = 2\np = [{inner}, 0.6]\n"
+
+
+def extends_chain(folder: Path, length: int) -> Path:
+    (folder / "spec0.toml").write_text(f'extends = "{REPO / "models" / "elbow_direct.toml"}"\n')
+    for i in range(1, length):
+        (folder / f"spec{i}.toml").write_text(f'extends = "spec{i - 1}.toml"\n')
+    return folder / f"spec{length - 1}.toml"
+
+
+def claims(count: int) -> str:
+    return "".join('[[claims]]\narm = "elbow_direct"\nentry = "T_0_1[1,4]"\nclaim = "l1*cos(q1)"\n\n' for _ in range(count))
+
+
+def waypoints(count: int) -> str:
+    return "".join(f"[[waypoints]]\nt = {i * 0.001}\np = [{0.9 + 0.2 * (i % 2)}, 0.6]\n\n" for i in range(count))
+
+
+# name -> (make the file's text (or the file) from a size, hostile size, twin size, command, expectation)
+GENERATED: dict[str, tuple[Callable, int, int, str, str]] = {
+    "parameters": (spec_with, 100_000, 50, "validate {file} --samples 4", "parameters: 100,017 parameters (at most 1,000)"),
+    "deep_toml": (nested, 5_000, 1, "drives --task {file} --no-sim", "tables and arrays nested too deeply (at most 32"),
+    "extends_chain": (extends_chain, 40, 4, "validate {file} --samples 4", "extends: a chain of more than 16 specs"),
+    "claims": (claims, 2_000, 3, "check {file}", "2,000 [[claims]] blocks (at most 1,000)"),
+    "waypoints": (waypoints, 20_000, 10, "drives --task {file} --no-sim", "20,000 waypoints (at most 10,000)"),
+}
+
+
+def generated(name: str, size: int, folder: Path) -> Path:
+    make = GENERATED[name][0]
+    folder.mkdir(parents=True)
+    if make is extends_chain:
+        return extends_chain(folder, size)
+    path = folder / f"{name}.toml"
+    path.write_text(make(size))
+    return path
+
+
+@pytest.mark.parametrize("name", GENERATED)
+def test_a_big_input_is_refused_before_the_work(name: str, tmp_path: Path) -> None:
+    _, size, _, command, expect = GENERATED[name]
+    path = generated(name, size, tmp_path / "in")
+    (tmp_path / "run").mkdir()
+    assert_refused([a.replace("{file}", str(path)) for a in command.split()], str(path), expect, tmp_path / "run")
+
+
+@pytest.mark.parametrize("name", GENERATED)
+def test_a_smaller_one_is_not(name: str, capsys, monkeypatch, tmp_path: Path) -> None:
+    _, _, size, command, _ = GENERATED[name]
+    path = generated(name, size, tmp_path / "in")
+    assert_accepted([a.replace("{file}", str(path)) for a in command.split()], capsys, monkeypatch, tmp_path / "run")
+
+
+# -- options -------------------------------------------------------------------------
+# (hostile arguments, the twin's, what the line names, what it says)
+OPTIONS = {
+    "samples": ("validate elbow_direct --samples 1000000000000", "validate elbow_direct --samples 4", "--samples",
+                "samples (at most 100,000,000)"),
+    "held_samples": ("singularities scara --samples 100000000", "singularities scara --samples 10", "--samples",
+                     "samples (at most 1,000,000)"),
+    "workers": ("validate elbow_direct --samples 4 --workers 10000", "validate elbow_direct --samples 4 --workers 2",
+                "--workers", f"workers (at most {int(budgets.WORKERS)})"),
+    "duration": ("record elbow_direct --duration 1e300", "record elbow_direct --duration 0.2 --rate 10 --samples 4",
+                 "--duration", "out of range"),
+    "rate": ("record elbow_direct --rate 1e300", "record elbow_direct --rate 20 --duration 0.1 --samples 4", "--rate",
+             "out of range"),
+    "trajectory_points": ("record elbow_direct --duration 1e6 --rate 1e6",
+                          "record elbow_direct --duration 1e3 --rate 1e-2 --samples 4", "--duration",
+                          "trajectory points (at most 1,000,000)"),
+    "payload": ("drives --payload 1e300 --no-sim", "drives --payload 1 --no-sim", "--payload", "out of range"),
+    "vary_zero": ("drives elbow_fivebar --vary r_cw=0:0.4:2 --no-sim", "drives elbow_fivebar --vary r_cw=0.2:0.4:2 --no-sim",
+                  "--vary", "at r_cw = 0: "),
+    "vary_grid": ("drives elbow_fivebar --vary r_cw=0.1:1:1001 --vary m_cw=0.1:1:1001 --no-sim",
+                  "drives elbow_fivebar --vary r_cw=0.2:0.4:2 --vary m_cw=1:2:2 --no-sim", "--vary",
+                  "1,002,001 points (at most 10,000)"),
+    "vary_range": ("drives elbow_fivebar --vary r_cw=1e200:1e300:2 --no-sim", "drives elbow_fivebar --vary r_cw=0.2:0.4:2 --no-sim",
+                   "--vary", "START and STOP within"),
+}
+
+
+@pytest.mark.parametrize("name", OPTIONS)
+def test_an_option_past_its_budget_is_one_line_naming_it(name: str, tmp_path: Path) -> None:
+    hostile, _, option, expect = OPTIONS[name]
+    assert_refused(hostile.split(), option, expect, tmp_path)
+
+
+@pytest.mark.parametrize("name", OPTIONS)
+def test_the_option_within_it_is_not(name: str, capsys, monkeypatch, tmp_path: Path) -> None:
+    _, twin, _, _ = OPTIONS[name]
+    argv = twin.split() + (["-o", str(tmp_path / "out.rrd")] if twin.startswith("record") else [])
+    code, out, err = run_case(argv, capsys, monkeypatch, tmp_path / "run")
+    assert code in (0, 1) and "bench: error" not in err and "Warning" not in err, err
+    (tmp_path / "out.rrd").unlink(missing_ok=True)
+
+
+# -- one line per bad file -----------------------------------------------------------
+def bad_claims(path: Path) -> Path:
+    path.write_text('[[claims]]\narm = "elbow_direct"\nentry = "T_0_1[1,4]"\nclaim = "l1*cos(q1"\n\n'
+                    '[[claims]]\narm = "elbow_direct"\nentry = "T_0_1[1,4]"\nclaim = "l1*cos(q1)"\n\n'
+                    '[[claims]]\narm = "elbow_direct"\nentry = "T_9_1"\nclaim = "1"\n')
+    return path
+
+
+def test_check_says_one_line_per_bad_file(capsys, monkeypatch, tmp_path: Path) -> None:
+    first, second = bad_claims(tmp_path / "a.toml"), bad_claims(tmp_path / "b.toml")
+    code, out, err = run_case(["check", str(first), str(second)], capsys, monkeypatch, tmp_path / "run")
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 2, err
+    for line, path in zip(lines, (first, second)):
+        assert line.startswith(f"bench: error: {path}:4: ") and "(and 1 more bad claim in this file: line 13)" in line
+    assert out.count("error  line 4") == 2 and out.count("error  line 13") == 2  # each problem in the report
+
+
+def test_audit_says_one_line_per_bad_model(capsys, monkeypatch, tmp_path: Path) -> None:
+    models = [tmp_path / "a.xml", tmp_path / "b.xml"]
+    for m in models:
+        m.write_text("<mujoco><worldbody><body name='x'></worldbody></mujoco>")
+    code, out, err = run_case(["audit", "ur10e", *map(str, models)], capsys, monkeypatch, tmp_path / "run")
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 2, err
+    assert all(line.startswith(f"bench: error: {m}") for line, m in zip(lines, models)), lines
+
+
+# -- the wall-clock budget per claim --------------------------------------------------
+def test_a_claim_past_its_clock_is_undecided_and_the_rest_go_on(monkeypatch, tmp_path: Path) -> None:
+    from bench.symbolic import claims as claims_module
+
+    path = tmp_path / "claims.toml"
+    path.write_text(claims(2).replace('claim = "l1*cos(q1)"', 'claim = "l1*cos(q1) + 0*l2"', 1))
+    judge = claims_module.Judge.judge
+
+    def slow_on_the_first(self, claim):  # a claim whose exact decision would never end
+        while claim.index == 0:
+            time.sleep(0.01)
+        return judge(self, claim)
+
+    monkeypatch.setattr(claims_module.Judge, "judge", slow_on_the_first)
+    start = time.perf_counter()
+    reports, _, _ = claims_module.check_files([path], seconds=0.5)
+    (report,) = reports
+    assert [r.verdict for r in report.results] == [claims_module.UNDECIDED, claims_module.HOLDS]
+    assert report.results[0].notes == ["too costly: not decided within 0.5 s (the budget per claim)"]
+    assert time.perf_counter() - start < SECONDS
+
+
+def test_the_deadline_leaves_no_timer_behind() -> None:
+    import signal
+
+    with pytest.raises(budgets.OutOfTime):
+        with budgets.deadline(0.05):
+            while True:
+                pass
+    with budgets.deadline(5):
+        pass
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0) and signal.getsignal(signal.SIGALRM) in (
+        signal.SIG_DFL, signal.default_int_handler, None)
+
+
+def test_an_inner_deadline_ends_no_later_than_the_outer() -> None:
+    start = time.perf_counter()
+    with pytest.raises(budgets.OutOfTime):
+        with budgets.deadline(0.3):
+            try:
+                with budgets.deadline(5):
+                    while True:
+                        pass
+            except budgets.OutOfTime:
+                pass  # the inner one gave up at the outer's time
+            while True:  # and the outer one, re-armed, fires at once
+                pass
+    assert time.perf_counter() - start < 2
