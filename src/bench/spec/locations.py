@@ -12,6 +12,7 @@ from __future__ import annotations
 import bisect
 import functools
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from bench.spec.schema import Step
@@ -34,14 +35,18 @@ class _Index:
     lines: tuple[str, ...]
     headers: tuple[_Header, ...]
     header_lines: tuple[int, ...]
-    by_name: dict[str, tuple[int, ...]]  # name -> positions in ``headers``
+    by_name: dict[tuple[str, bool], tuple[int, ...]]  # (name, array) -> the lines of its headers, in order
 
-    def within(self, start: int, end: int) -> tuple[_Header, ...]:
-        """The headers strictly between lines ``start`` and ``end``."""
-        return self.headers[bisect.bisect_right(self.header_lines, start):bisect.bisect_left(self.header_lines, end)]
+    def within(self, start: int, end: int) -> Iterator[_Header]:
+        """The headers strictly between lines ``start`` and ``end``, in order (lazily: the first is often enough)."""
+        first, last = bisect.bisect_right(self.header_lines, start), bisect.bisect_left(self.header_lines, end)
+        return (self.headers[k] for k in range(first, last))
 
-    def named(self, name: str, start: int, end: int) -> list[_Header]:
-        return [self.headers[k] for k in self.by_name.get(name, ()) if start < self.headers[k].line < end]
+    def named(self, name: str, array: bool, start: int, end: int) -> tuple[int, ...]:
+        """The lines of the headers ``[name]`` (``[[name]]``) strictly between lines ``start`` and ``end``, by
+        bisection: a file of 10 000 ``[[waypoints]]`` asks for each one's lines (it was quadratic)."""
+        lines = self.by_name.get((name, array), ())
+        return lines[bisect.bisect_right(lines, start):bisect.bisect_left(lines, end)]
 
     def next_line(self, start: int, end: int) -> int:
         """The first header's line after ``start`` (``end`` if none comes before it)."""
@@ -54,9 +59,9 @@ def _parsed(text: str) -> _Index:
     """Read once per text: a file of 2 000 claims asks for 10 000 keys' lines (it was quadratic)."""
     lines = tuple(text.splitlines())
     headers = tuple(_headers(lines))
-    by_name: dict[str, list[int]] = {}
-    for k, h in enumerate(headers):
-        by_name.setdefault(h.name, []).append(k)
+    by_name: dict[tuple[str, bool], list[int]] = {}
+    for h in headers:
+        by_name.setdefault((h.name, h.array), []).append(h.line)
     return _Index(lines, headers, tuple(h.line for h in headers), {n: tuple(v) for n, v in by_name.items()})
 
 
@@ -79,16 +84,16 @@ def _extent(index: _Index, steps: tuple[Step, ...]) -> tuple[int, int] | None:
     start, end, prefix = -1, len(index.lines), ""
     for number, (name, position) in enumerate(steps):
         prefix = f"{prefix}.{name}" if prefix else name
-        matches = [h for h in index.named(prefix, start, end) if h.array == (position is not None)]
+        matches = index.named(prefix, position is not None, start, end)  # a slice of a tuple: lines only
         if (position is None and not matches and number < len(steps) - 1
                 and any(h.name.startswith(prefix + ".") for h in index.within(start, end))):
             continue  # a super-table written only through its sub-tables' headers: [arms.p8] without [arms]
         if position is None and len(matches) != 1 or position is not None and position >= len(matches):
             return None
-        header = matches[position or 0]
-        after = next((h.line for h in index.within(header.line, end)
+        line = matches[position or 0]
+        after = next((h.line for h in index.within(line, end)
                       if h.name == prefix or not h.name.startswith(prefix + ".")), end)
-        start, end = header.line, after
+        start, end = line, after
     return start, end
 
 
