@@ -43,7 +43,7 @@ from bench.spec.robot_spec import load_spec
 from bench.symbolic import codegen
 
 REPO = Path(__file__).resolve().parents[1]
-SECONDS = 10.0  # per example: the promise's bound
+SECONDS = 30.0  # per example: a hang detector (the commands' own bound is 10 s; a loaded machine is slower)
 EXAMPLES = int(os.environ.get("BENCH_FUZZ_EXAMPLES", "0"))
 NUMBERS = itertools.count()
 set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "bench-hypothesis")  # its caches, not in the working folder
@@ -108,26 +108,40 @@ def bounded(check) -> None:
 @fuzz_settings(300)
 @given(text=expressions(), exact=st.booleans())
 def test_an_expression_is_parsed_or_bad_input_and_what_parses_evaluates(text: str, exact: bool) -> None:
+    """As a spec reads it (``exact=False``: no diff, no clock: it must end by itself), or as a claim does (exact,
+    with diff, within the clock per claim of bench check: past it, "too costly" is the claim's verdict)."""
     def check() -> None:
         try:
-            expr = parse_expression(text, {**SYMBOLS, "diff": bounded_diff}, "fuzz.toml", "k", exact=exact)
-        except BenchInputError:
-            return
-        try:
-            value = evaluate(expr, VALUES, "fuzz.toml", "k")
-            assert math.isfinite(value)
-        except BenchInputError:
+            if not exact:
+                parse_and_run(text, SYMBOLS, exact)
+                return
+            with budgets.deadline(budgets.CLAIM_SECONDS.value):
+                parse_and_run(text, {**SYMBOLS, "diff": bounded_diff}, exact)
+        except budgets.OutOfTime:
             pass
-        q = (SYMBOLS["q1"], SYMBOLS["q2"])
-        try:
-            fn = codegen.compile_source(codegen.numpy_source([expr], {"q": q}))
-        except codegen.UnsafeCode:
-            return
-        states = np.array([[0.3, -1.2], [2.0, 0.5]])
-        with np.errstate(all="ignore"):  # as bench check samples a claim: inf and nan are its data
-            codegen.evaluate(fn, states, np.zeros_like(states), np.zeros_like(states),
-                             {n: np.full(2, 0.7) for n in ("l1", "l2", "m1", "lc1")})
     bounded(check)
+
+
+def parse_and_run(text: str, symbols: dict, exact: bool) -> None:
+    """Parse, evaluate at a point, compile to numpy and run at two states: bad input is the only way out."""
+    try:
+        expr = parse_expression(text, symbols, "fuzz.toml", "k", exact=exact)
+    except BenchInputError:
+        return
+    try:
+        value = evaluate(expr, VALUES, "fuzz.toml", "k")
+        assert math.isfinite(value)
+    except BenchInputError:
+        pass
+    q = (SYMBOLS["q1"], SYMBOLS["q2"])
+    try:
+        fn = codegen.compile_source(codegen.numpy_source([expr], {"q": q}))
+    except codegen.UnsafeCode:
+        return
+    states = np.array([[0.3, -1.2], [2.0, 0.5]])
+    with np.errstate(all="ignore"):  # as bench check samples a claim: inf and nan are its data
+        codegen.evaluate(fn, states, np.zeros_like(states), np.zeros_like(states),
+                         {n: np.full(2, 0.7) for n in ("l1", "l2", "m1", "lc1")})
 
 
 # -- TOML shapes ----------------------------------------------------------------------

@@ -191,6 +191,8 @@ def parse_expression(
         raise BenchInputError(source, f"{where}: unknown symbol {', '.join(sorted(builder.unknown))} in {shown(value)}")
     if not isinstance(expr, sympy.Expr):
         raise BenchInputError(source, f"{where}: {shown(value)} is not an expression")
+    if expr.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):  # 1/0: no code can evaluate it (a KeyError in codegen)
+        raise BenchInputError(source, f"{where}: {shown(value)} is not a finite real number (a division by zero?)")
     if degree > MAX_EXPONENT:
         raise BenchInputError(source, f"{where}: {shown(value)} has degree {degree} (at most {MAX_EXPONENT})")
     if (size := nodes(expr)) > MAX_NODES:  # a name that uses the previous one twice, ten times over
