@@ -4,7 +4,7 @@ Each hostile case has a twin, its benign counterpart just inside the limit, whic
 test that passed because everything is refused would fail on the twin.
 
 * ``tests/data/hostile/budgets/NAME.toml`` and ``NAME.twin.toml``: small files, with a header ``# command:``
-  (the arguments, ``{file}`` for the case) and, for the hostile one, ``# expect:`` (text of the error line);
+  (the arguments, ``{file}`` for the case, ``{repo}`` for the repository) and, for the hostile one, ``# expect:`` (text of the error line);
 * the big inputs (10^5 parameters, 2 000 claims, 2·10^4 waypoints, deep TOML, a long ``extends`` chain) are made
   at run time in a temporary folder (:data:`GENERATED`);
 * options (:data:`OPTIONS`): ``--samples 10**12``, ``--workers 10000``, ``--duration 1e300`` …
@@ -43,7 +43,7 @@ def header(path: Path, key: str) -> str:
 
 
 def argv_of(path: Path) -> list[str]:
-    return [a.replace("{file}", str(path)) for a in header(path, "command").split()]
+    return [a.replace("{file}", str(path)).replace("{repo}", str(REPO)) for a in header(path, "command").split()]
 
 
 def _limited() -> None:

@@ -19,7 +19,7 @@ from types import SimpleNamespace
 import pytest
 from arm_edits import DATA_DIR, edit, run_cli, run_json
 
-from bench.spec import reference, robot_spec, schema
+from bench.spec import files, reference, robot_spec, schema
 from bench.spec.robot_spec import MODELS_DIR, load_spec
 from bench.studies import singularities
 
@@ -75,6 +75,7 @@ def parser_reads(specs: list[Path]) -> set[tuple[str, str]]:
     tracking = SimpleNamespace(loads=lambda text: _track(tomllib.loads(text), reads, schema.TABLES[""]),
                                TOMLDecodeError=tomllib.TOMLDecodeError)
     with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(files, "tomllib", tracking)  # the TOML reader of specs (bench.spec.files.parse_toml)
         patch.setattr(robot_spec, "tomllib", tracking)
         patch.setattr(singularities, "tomllib", tracking)
         for path in specs:
