@@ -99,6 +99,12 @@ def spec_with(parameters: int) -> str:
     return f'extends = "{REPO / "models" / "elbow_direct.toml"}"\n\n[parameters]\n{lines}\n'
 
 
+def dh_rows(count: int) -> str:
+    row = '[[dh]]\njoint = "revolute"\na = "l1"\nrange = ["-pi", "pi"]\n\n'
+    last = '[[dh]]\njoint = "revolute"\na = "l2"\nrange = ["-pi", "pi"]\n'
+    return f'extends = "{REPO / "models" / "elbow_direct.toml"}"\n\n' + row * (count - 1) + last
+
+
 def nested(depth: int) -> str:
     """A task whose second waypoint's first coordinate is nested ``depth`` deep (1: a plain number)."""
     inner = "[" * (depth - 1) + "1.1" + "]" * (depth - 1)
@@ -123,6 +129,7 @@ def waypoints(count: int) -> str:
 # name -> (make the file's text (or the file) from a size, hostile size, twin size, command, expectation)
 GENERATED: dict[str, tuple[Callable, int, int, str, str]] = {
     "parameters": (spec_with, 100_000, 50, "validate {file} --samples 4", "parameters: 100,017 parameters (at most 1,000)"),
+    "dh_rows": (dh_rows, 40, 2, "validate {file} --samples 4", "dh: 40 [[dh]] rows (at most 32)"),
     "deep_toml": (nested, 5_000, 1, "drives --task {file} --no-sim", "tables and arrays nested too deeply (at most 32"),
     "extends_chain": (extends_chain, 40, 4, "validate {file} --samples 4", "extends: a chain of more than 16 specs"),
     "claims": (claims, 2_000, 3, "check {file}", "2,000 [[claims]] blocks (at most 1,000)"),
@@ -273,3 +280,30 @@ def test_an_inner_deadline_ends_no_later_than_the_outer() -> None:
             while True:  # and the outer one, re-armed, fires at once
                 pass
     assert time.perf_counter() - start < 2
+
+
+def test_a_sweep_queues_a_bounded_number_of_chunks() -> None:
+    """--samples 10**12 queued every chunk up front (memory grew 50 MB/s); now at most ``window`` are in flight."""
+    from concurrent.futures import Future
+
+    from bench.validation import validate
+
+    class Pool:  # the executor's submit, counting what is queued and not yet taken
+        def __init__(self) -> None:
+            self.queued = self.most = 0
+
+        def submit(self, fn, index):
+            self.queued += 1
+            self.most = max(self.most, self.queued)
+            future: Future = Future()
+            future.set_result(index)
+            return future
+
+    pool = Pool()
+    taken = []
+    for index in validate._in_order(pool, range(-1, 10**6), window=8):  # a generator: lazily, like the sweep
+        pool.queued -= 1
+        taken.append(index)
+        if len(taken) == 1000:
+            break
+    assert taken == list(range(-1, 999)) and pool.most <= 9

@@ -47,6 +47,8 @@ FLOAT_DIGITS = Limit(100, "digits of precision of Float(x, digits)")
 EXPONENT = Limit(64, "|numeric exponent| on a symbolic base, and the polynomial degree of an expression")
 DIFF_ORDER = Limit(64, "total order of one diff(...) (an integer order, or a symbol repeated)")
 # -- counts -------------------------------------------------------------------------
+JOINTS = Limit(32, "joints of one arm: rows of its DH table (a spec's, a chain's or a claims context's)")
+ROWS = Limit(1_000, "entries of one array of tables in a spec ([[bodies]], [[chains]], [[loops]], [[actuators]], …)")
 PARAMETERS = Limit(1_000, "[parameters] of one spec (or a claims context's parameters and names)")
 CLAIMS = Limit(1_000, "[[claims]] of one file")
 WAYPOINTS = Limit(10_000, "[[waypoints]] of one task file")

@@ -646,6 +646,9 @@ class _Parser:
         rows = raw.get(key, [])
         if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
             raise self.fail(f"{key}: expected an array of tables ([[{key}]])")
+        limit = budgets.JOINTS if key == "dh" else budgets.ROWS
+        if problem := budgets.at_most(limit, len(rows), f"[[{key}]] rows"):
+            raise self.fail(f"{key}: {problem}: {limit.what}")
         return rows
 
     def parse_parameters(self, table: dict) -> None:

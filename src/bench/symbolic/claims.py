@@ -551,6 +551,10 @@ class ContextBuilder:
         rows = table.get("dh")
         if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
             raise BenchInputError(where, f"arms.{name}.dh: expected a non-empty list of rows")
+        for key, limit in (("dh", budgets.JOINTS), ("bodies", budgets.ROWS)):
+            count = len(table.get(key, [])) if isinstance(table.get(key, []), list) else 0
+            if problem := budgets.at_most(limit, count, "rows"):
+                raise BenchInputError(where, f"arms.{name}.{key}: {problem}: {limit.what}")
 
         def expr(value: object, key: str) -> sympy.Expr:
             return parse_expression(value, symbols, where, f"arms.{name}.{key}")
@@ -988,6 +992,8 @@ def load_problem(path: str | Path) -> Problem:
     raw_required = raw.get("required", [])
     if not isinstance(raw_required, list) or not all(isinstance(r, dict) for r in raw_required):
         raise BenchInputError(path, "required: expected [[required]] blocks")
+    if problem := budgets.at_most(budgets.CLAIMS, len(raw_required), "[[required]] entries"):
+        raise BenchInputError(path, f"required: {problem}")
     headers = [i + 1 for i, line in enumerate(text.splitlines()) if re.match(r"\[\[\s*required\s*\]\]", line.strip())]
     for i, r in enumerate(raw_required):
         line = key_line(text, (("required", i),), "entry") or (headers[i] if i < len(headers) else 0)
