@@ -169,6 +169,8 @@ OPTIONS = {
                 "samples (at most 100,000,000)"),
     "held_samples": ("singularities scara --samples 100000000", "singularities scara --samples 10", "--samples",
                      "samples (at most 1,000,000)"),
+    "align_samples": ("validate ur5 --align --samples 10000000", "validate ur5 --align --samples 20",
+                      "--samples", "10,000,000 samples (at most 1,000,000) with --align"),
     "workers": ("validate elbow_direct --samples 4 --workers 10000", "validate elbow_direct --samples 4 --workers 2",
                 "--workers", f"workers (at most {int(budgets.WORKERS)})"),
     "duration": ("record elbow_direct --duration 1e300", "record elbow_direct --duration 0.2 --rate 10 --samples 4",

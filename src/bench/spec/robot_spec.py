@@ -547,9 +547,12 @@ class _Parser:
         sampling = self.table(raw, "sampling", "", required=False)
         scales = {k: self.positive(sampling, k, "sampling.", default) for k, default in
                   (("velocity_scale", 2.0), ("acceleration_scale", 5.0), ("torque_scale", 10.0))}
+        named = self.table(raw, "states", "", required=False)
+        if problem := budgets.at_most(budgets.ROWS, len(named), "named states"):
+            raise self.fail(f"states: {problem}")
         states = {
             label: np.array([self.num(v, f"states.{label}[{i}]") for i, v in enumerate(self.vector(q, len(dh), f"states.{label}"))])
-            for label, q in self.table(raw, "states", "", required=False).items()
+            for label, q in named.items()
         }
         for label, q in states.items():
             for i, (value, row) in enumerate(zip(q, dh)):

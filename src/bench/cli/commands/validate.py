@@ -13,7 +13,6 @@ from bench.cli.commands import defaults
 from bench.cli.commands.arguments import (
     arm,
     arm_title,
-    held_samples,
     output_file,
     output_folder,
     seed,
@@ -24,6 +23,7 @@ from bench.cli.commands.arguments import (
 from bench.cli.commands.recording_options import DEFAULTS as RECORDING_DEFAULTS
 from bench.cli.commands.recording_options import add_recording_options, options_from
 from bench.outputs import wrote
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
 if TYPE_CHECKING:
@@ -71,8 +71,9 @@ def run(args: argparse.Namespace) -> int:
     if args.record is None and recording_options_given:
         verb = "apply" if len(recording_options_given) > 1 else "applies"
         raise BenchInputError("bench validate", f"{', '.join(recording_options_given)} {verb} only with --record DIR")
-    if args.align or args.mjcf is not None or args.record is not None:  # these hold every state at once
-        held_samples(str(args.samples))
+    held = budgets.at_most(budgets.HELD_SAMPLES, args.samples, "samples")
+    if held and (args.align or args.record is not None):  # these hold every state at once
+        raise BenchInputError("--samples", f"{held} with --align or --record: {budgets.HELD_SAMPLES.what}")
     if args.align or args.mjcf is not None:
         return run_on_specs(args, arms)
     from bench.validation.validate import validate
@@ -93,10 +94,10 @@ def record_all(args: argparse.Namespace, arms: list[str], progress: object) -> R
     from bench.validation.validate import Report
 
     specs = [load_spec(a) for a in arms]  # check every input before any work
+    options = options_from(args)
     made = output_folder_made(args.record)  # its parent exists (checked with the arguments)
     written: list[Path] = []  # new files of this run (a file it replaced is complete: it stays)
     try:
-        options = options_from(args)
         robots = []
         for s in specs:
             path = args.record / f"{s.name}.rrd"
