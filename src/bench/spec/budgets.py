@@ -57,12 +57,13 @@ GRID_POINTS = Limit(10_000, "points of a --vary sweep (the product of its STEPS)
 TOML_DEPTH = Limit(32, "nesting of tables and arrays in one TOML file")
 EXTENDS = Limit(16, "specs in one extends chain")
 # -- options ------------------------------------------------------------------------
-SAMPLES = Limit(10**8, "states of a streamed sweep (bench validate, bench mutate; chunked, constant memory)")
-HELD_SAMPLES = Limit(10**6, "states held in memory at once (bench audit, derive, singularities, record, --align)")
+SAMPLES = Limit(10**8, "states of a streamed sweep (bench validate: chunked, constant memory; time, not memory)")
+HELD_SAMPLES = Limit(10**6, "states held in memory at once (bench audit, check, derive, mutate, record, singularities, "
+                            "validate --align or --record)")
 PATH_STEPS = Limit(100_000, "steps of a singularity path ([singularities.path] steps)")
 TRAJECTORY_POINTS = Limit(10**6, "points of a recorded trajectory (--duration × --rate)")
 TASK_SECONDS = Limit(100.0, "duration of a task (s): its last waypoint's t − its first's")
-MAGNITUDE = Limit(1e12, "|value| of a spec's number, a payload or a swept value, in SI units")
+MAGNITUDE = Limit(1e12, "|value| of a spec's number, a waypoint's, a numeric option's or a swept value, in SI units")
 WORKERS = Limit(max(4, 2 * cores()), "worker processes (twice the cores this process may use, at least 4)")
 IN_FLIGHT_CHUNKS = Limit(4, "chunks queued per worker process at once (the rest are drawn as workers free up)")
 # -- clocks -------------------------------------------------------------------------
@@ -120,8 +121,8 @@ def deadline(seconds: float) -> Iterator[None]:
     def expire(signum: int, frame: object) -> None:
         raise OutOfTime(seconds)
 
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, min(seconds, outer) if outer else seconds)
+    previous = signal.signal(signal.SIGALRM, expire)  # 1e-6 s at least (0 would disarm it), 1e8 at most (time_t)
+    signal.setitimer(signal.ITIMER_REAL, min(max(seconds, 1e-6), outer or 1e8, 1e8))
     try:
         yield
     finally:
