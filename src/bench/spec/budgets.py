@@ -48,6 +48,8 @@ EXPONENT = Limit(64, "|numeric exponent| on a symbolic base, and the polynomial 
 DIFF_ORDER = Limit(64, "total order of one diff(...) (an integer order, or a symbol repeated)")
 # -- counts -------------------------------------------------------------------------
 JOINTS = Limit(32, "joints of one arm: rows of its DH table (a spec's, a chain's or a claims context's)")
+SYMBOLIC_JOINTS = Limit(8, "joints (rows of its DH tables, branches included) of an arm derived symbolically "
+                           "(bench check, bench derive): the derivations grow steeply with them; shipped arms have 7 at most")
 ROWS = Limit(1_000, "entries of one array of tables in a spec ([[bodies]], [[chains]], [[loops]], [[actuators]], …) "
                     "and named [states]")
 PARAMETERS = Limit(1_000, "[parameters] of one spec (or a claims context's parameters and names)")

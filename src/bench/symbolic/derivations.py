@@ -22,6 +22,8 @@ from functools import cached_property
 import numpy as np
 import sympy
 
+from bench.spec import budgets
+from bench.spec.errors import BenchInputError
 from bench.spec.expressions import UnsafeCode, check_name
 from bench.spec.robot_spec import RobotSpec
 from bench.symbolic import cache, codegen
@@ -95,6 +97,8 @@ class Derivations:
     """The derived quantities of one chain, computed on demand and cached on disk per spec."""
 
     def __init__(self, chain: Chain, cache_key: str | None = None) -> None:
+        if problem := budgets.at_most(budgets.SYMBOLIC_JOINTS, chain.n + sum(len(b) for b in chain.branches), "joints"):
+            raise BenchInputError(chain.source, f"{problem}: {budgets.SYMBOLIC_JOINTS.what}")
         self.chain = chain
         self.cache_key = cache_key
         self.memory: dict[str, Derived] = {}
