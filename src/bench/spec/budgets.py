@@ -37,6 +37,10 @@ class Limit:
         return int(self.value)
 
 
+# -- files ---------------------------------------------------------------------------
+TEXT_BYTES = Limit(16 << 20, "bytes of a spec, claims, problem or task file (16 MiB), read no further")
+TOML_DEPTH = Limit(32, "nesting of tables and arrays in one TOML file")
+EXTENDS = Limit(16, "specs in one extends chain")
 # -- expressions (specs, claims, vendor specs) --------------------------------------
 EXPRESSION_CHARACTERS = Limit(10_000, "characters of one expression")
 EXPRESSION_DEPTH = Limit(100, "nesting depth of one expression's syntax tree")
@@ -46,6 +50,8 @@ NUMBER_EXPONENT = Limit(300, "|decimal exponent| of any number, written or compu
 FLOAT_DIGITS = Limit(100, "digits of precision of Float(x, digits)")
 EXPONENT = Limit(64, "|numeric exponent| on a symbolic base, and the polynomial degree of an expression")
 DIFF_ORDER = Limit(64, "total order of one diff(...) (an integer order, or a symbol repeated)")
+EXPANSION_TERMS = Limit(200_000, "terms of one expanded product or power when a claim is decided exactly "
+                                 "(estimated before expanding; past it: undecided, too costly)")
 # -- counts -------------------------------------------------------------------------
 JOINTS = Limit(32, "joints of one arm: rows of its DH table (a spec's, a chain's or a claims context's)")
 SYMBOLIC_JOINTS = Limit(8, "joints (rows of its DH tables, branches included) of an arm derived symbolically "
@@ -56,8 +62,6 @@ PARAMETERS = Limit(1_000, "[parameters] of one spec (or a claims context's param
 CLAIMS = Limit(1_000, "[[claims]] of one file")
 WAYPOINTS = Limit(10_000, "[[waypoints]] of one task file")
 GRID_POINTS = Limit(10_000, "points of a --vary sweep (the product of its STEPS)")
-TOML_DEPTH = Limit(32, "nesting of tables and arrays in one TOML file")
-EXTENDS = Limit(16, "specs in one extends chain")
 # -- options ------------------------------------------------------------------------
 SAMPLES = Limit(10**8, "states of a streamed sweep (bench validate: chunked, constant memory; time, not memory)")
 HELD_SAMPLES = Limit(10**6, "states held in memory at once (bench audit, check, derive, mutate, record, singularities, "

@@ -15,7 +15,7 @@ from pathlib import Path
 from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
-MAX_TEXT_BYTES = 16 << 20  # a spec, claims or problem file: 16 MiB
+MAX_TEXT_BYTES = int(budgets.TEXT_BYTES)  # a spec, claims or problem file: 16 MiB
 KINDS = ((stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
          (stat.S_ISSOCK, "a socket"))
 

@@ -23,6 +23,8 @@ import sympy
 from sympy.polys.domains import QQ_I
 from sympy.polys.rings import PolyElement, PolyRing
 
+from bench.spec import budgets
+
 I_UNIT = QQ_I(0, 1)
 
 
@@ -50,7 +52,7 @@ class TooCostly(NotTrigPolynomial):
 
 
 FACTOR_TERMS = 500  # terms of one coefficient up to which to_expr factors it (factor_terms is superlinear)
-MAX_TERMS = 200_000  # terms of one expanded product or power: a bound checked before the work
+MAX_TERMS = int(budgets.EXPANSION_TERMS)  # terms of one expanded product or power: a bound checked before the work
 
 
 def check_size(terms: int, what: sympy.Expr) -> None:
