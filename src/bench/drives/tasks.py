@@ -177,10 +177,12 @@ def load_task(path: FilePath) -> Waypoints:
                 raise fail(steps, "", f"{label}.{key}: missing")
         t, p = row["t"], row["p"]
         if isinstance(t, bool) or not isinstance(t, (int, float)) or not _within(t):
-            raise fail(steps, "t", f"{label}.t: expected a finite number of seconds, got {t!r}")
+            raise fail(steps, "t", f"{label}.t: expected a finite number of seconds (|t| at most {budgets.MAGNITUDE.value:g}), "
+                                   f"got {t!r}")
         if (not isinstance(p, list) or len(p) not in (2, 3)
                 or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and _within(c) for c in p)):
-            raise fail(steps, "p", f"{label}.p: expected 2 (in the arm's plane) or 3 (in space) finite numbers in m, got {p!r}")
+            raise fail(steps, "p", f"{label}.p: expected 2 (in the arm's plane) or 3 (in space) finite numbers in m "
+                                   f"(|p| at most {budgets.MAGNITUDE.value:g}), got {p!r}")
         if points and len(p) != len(points[0]):
             raise fail(steps, "p", f"{label}.p: {len(p)} coordinates, but waypoints[1] has {len(points[0])}")
         if times and not t > times[-1]:
