@@ -309,3 +309,12 @@ def test_a_sweep_queues_a_bounded_number_of_chunks() -> None:
         if len(taken) == 1000:
             break
     assert taken == list(range(-1, 999)) and pool.most <= 9
+
+
+def test_a_claimed_value_far_from_a_zero_truth_is_no_numpy_warning(capsys, monkeypatch, tmp_path: Path) -> None:
+    """Found by the fuzzer: claimed 1.8e8 where the truth is 0 made 'overflow encountered in divide' (the
+    relative difference over a floor of 1e-300), an error once the CLI makes numpy's warnings errors."""
+    path = tmp_path / "claims.toml"
+    path.write_text('[[claims]]\narm = "cartesian"\nentry = "Jv_1[1,1]"\nclaim = 179769314.0\n')
+    code, out, err = run_case(["check", str(path)], capsys, monkeypatch, tmp_path / "run")
+    assert code == 1 and err == "" and "does not hold" in out

@@ -104,6 +104,10 @@ def bounded_diff(expr: object, *variables: object) -> sympy.Expr:
 FUNCTIONS: dict[str, object] = {
     name: getattr(sympy, name) for name in ("pi", "sin", "cos", "tan", "sqrt", "atan2", "Rational", "Integer")
 } | {"Float": bounded_float}
+# How many arguments each function takes: sympy reads more as options (sqrt(x, evaluate), Rational(p, q, gcd),
+# deprecated) or fails oddly (an AttributeError), so a call with any other count is refused first.
+ARITY: dict[str, tuple[int, ...]] = {"sin": (1,), "cos": (1,), "tan": (1,), "sqrt": (1,), "atan2": (2,),
+                                     "Rational": (1, 2), "Integer": (1,), "Float": (1, 2)}
 
 _OPERATORS: dict[type, Callable[[object, object], object]] = {
     ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
@@ -288,12 +292,20 @@ class _Builder:
         if not callable(function) or isinstance(function, sympy.Basic):  # a Symbol is callable: l1(q1)
             raise _Refused(f"{node.func.id} is not a function")
         args = [self.build(a, depth + 1) for a in node.args]
+        if node.func.id in ARITY and function is FUNCTIONS.get(node.func.id) and len(args) not in ARITY[node.func.id]:
+            counts = " or ".join(map(str, ARITY[node.func.id]))
+            raise _Refused(f"{node.func.id} takes {counts} argument{'s' if counts != '1' else ''}, got {len(args)}")
         if function not in FUNCTIONS.values():  # a caller's callable (diff): a large integer argument is an order
             for a in args:
                 if isinstance(a, sympy.Integer) and abs(a) > MAX_EXPONENT:
                     raise _Refused(f"{node.func.id}: argument {a} is above {MAX_EXPONENT}")
         self.sizes.check_sum(args)  # Rational(a, b), atan2(y, x): at most the sizes of their arguments together
-        return function(*args)
+        try:
+            return function(*args)
+        except _Refused:
+            raise
+        except Exception as exc:  # noqa: BLE001 (sympy on odd arguments: Rational(0, 1, l1) is an AttributeError)
+            raise _Refused(f"{node.func.id} cannot take these arguments ({type(exc).__name__})") from None
 
 
 class _Sizes:

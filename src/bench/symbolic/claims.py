@@ -704,10 +704,13 @@ class Judge:
 
     def judge_within(self, claim: Claim) -> ClaimResult:
         """:meth:`judge` within the wall-clock budget per claim (the bench's own derivation of the quantity, done
-        once per context and cached, before the clock starts); past it the claim is undecided, too costly."""
+        once per context and cached, before the clock starts); past it the claim is undecided, too costly.
+
+        The claim's sampled values are data: a claimed 1.8e8 where the truth is 0 is a relative difference of
+        inf, not a numpy warning (the CLI makes those errors), so numpy's floating-point errors are ignored here."""
         claim.context.truth_arrays(claim.quantity)
         try:
-            with budgets.deadline(self.seconds):
+            with budgets.deadline(self.seconds), np.errstate(all="ignore"):
                 return self.judge(claim)
         except budgets.OutOfTime:
             note = f"too costly: not decided within {self.seconds:g} s (the budget per claim)"
