@@ -318,3 +318,18 @@ def test_a_claimed_value_far_from_a_zero_truth_is_no_numpy_warning(capsys, monke
     path.write_text('[[claims]]\narm = "cartesian"\nentry = "Jv_1[1,1]"\nclaim = 179769314.0\n')
     code, out, err = run_case(["check", str(path)], capsys, monkeypatch, tmp_path / "run")
     assert code == 1 and err == "" and "does not hold" in out
+
+
+def test_generated_code_writes_an_integer_past_int64_as_a_float() -> None:
+    """Found by the fuzzer: a claim sin(1e20), read exactly, generated numpy.sin(100000000000000000000), a TypeError
+    (a Python int past int64 is an object to numpy); every number within the budgets fits a float."""
+    import numpy as np
+    import sympy
+
+    from bench.symbolic import codegen
+
+    q1 = sympy.Symbol("q1", real=True)
+    exprs = [sympy.sin(sympy.Integer(10**20)), q1 * sympy.Integer(-(10**20)), q1 + 7]
+    fn = codegen.compile_source(codegen.numpy_source(exprs, {"q": (q1,)}))
+    values = codegen.evaluate(fn, np.array([[0.5]]), np.zeros((1, 1)), np.zeros((1, 1)), {})
+    assert np.allclose(values[0], [float(sympy.sin(sympy.Integer(10**20))), -5e19, 7.5])

@@ -100,8 +100,8 @@ class _LinePrinter(NumPyPrinter):
         if expr.is_Pow and expr.exp.is_Integer:
             base = self._print(expr.base) if expr.base.is_Symbol or expr.base.is_Function else f"({self._print(expr.base)})"
             return f"{base}**{self.operand(expr.exp)}"
-        if expr.is_Integer:
-            return str(int(expr))
+        if expr.is_Integer:  # past int64 as a float (numpy.sin(10**20) is a TypeError; it fits: bench.spec.budgets)
+            return str(int(expr)) if abs(int(expr)) < 2**63 else repr(float(expr))
         return super()._print(expr, **kwargs)
 
     def _print_Abs(self, expr: sympy.Abs, **kwargs: object) -> str:  # noqa: N802 - sympy's printer protocol
