@@ -256,32 +256,33 @@ def test_a_claim_past_its_clock_is_undecided_and_the_rest_go_on(monkeypatch, tmp
     assert time.perf_counter() - start < SECONDS
 
 
+def spin(seconds: float) -> str:
+    """Busy pure-Python work for ``seconds`` (bounded, so that a deadline that never fires fails, not hangs)."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        pass
+    return "spun"
+
+
 def test_the_deadline_leaves_no_timer_behind() -> None:
     import signal
 
-    with pytest.raises(budgets.OutOfTime):
-        with budgets.deadline(0.05):
-            while True:
-                pass
-    with budgets.deadline(5):
-        pass
+    assert budgets.within(0.05, lambda: spin(5)) == (False, None)
+    assert budgets.within(5, lambda: "quick") == (True, "quick")
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0) and signal.getsignal(signal.SIGALRM) in (
         signal.SIG_DFL, signal.default_int_handler, None)
 
 
-def test_an_inner_deadline_ends_no_later_than_the_outer() -> None:
+def test_an_inner_deadline_ends_no_later_than_the_outer_and_never_swallows_it() -> None:
+    """The outer deadline's expiry, re-armed after the inner one, can land while the inner one is still being
+    left: :func:`budgets.within` lets it through instead of taking it for its own (that raced: a hang)."""
     start = time.perf_counter()
-    with pytest.raises(budgets.OutOfTime):
-        with budgets.deadline(0.3):
-            try:
-                with budgets.deadline(5):
-                    while True:
-                        pass
-            except budgets.OutOfTime:
-                pass  # the inner one gave up at the outer's time
-            while True:  # and the outer one, re-armed, fires at once
-                pass
-    assert time.perf_counter() - start < 2
+    for _ in range(20):  # the race, tried many times
+        with pytest.raises(budgets.OutOfTime):
+            with budgets.deadline(0.02):
+                budgets.within(5, lambda: spin(5))
+                spin(5)  # the outer one, re-armed, fires at once
+    assert time.perf_counter() - start < 4
 
 
 def test_a_sweep_queues_a_bounded_number_of_chunks() -> None:

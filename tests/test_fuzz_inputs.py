@@ -2,7 +2,7 @@
 
 The promise under test, for every generated input: the reader returns, or raises :class:`BenchInputError` (one
 line, exit 2); never another exception, never a numpy warning, and within :data:`SECONDS` (each example runs
-under :func:`bench.spec.budgets.deadline`, so a hang fails the test instead of stalling it).
+under :func:`bench.spec.budgets.within`, so a hang fails the test instead of stalling it).
 
 * expressions: a grammar of numbers (huge exponents, long integers), names, the whitelisted functions, the
   operators (and refused ones), and hostile fragments; parsed as a spec reads them and as a claim does, then
@@ -98,11 +98,9 @@ def bounded(check) -> None:
     """Run ``check`` within SECONDS, numpy's floating-point warnings as errors (they must never reach stderr)."""
     with warnings.catch_warnings():
         warnings.filterwarnings("error", category=RuntimeWarning)
-        try:
-            with budgets.deadline(SECONDS):
-                check()
-        except budgets.OutOfTime:
-            pytest.fail(f"over {SECONDS} s")
+        done, _ = budgets.within(SECONDS, check)
+    if not done:
+        pytest.fail(f"over {SECONDS} s")
 
 
 @fuzz_settings(300)
@@ -111,14 +109,10 @@ def test_an_expression_is_parsed_or_bad_input_and_what_parses_evaluates(text: st
     """As a spec reads it (``exact=False``: no diff, no clock: it must end by itself), or as a claim does (exact,
     with diff, within the clock per claim of bench check: past it, "too costly" is the claim's verdict)."""
     def check() -> None:
-        try:
-            if not exact:
-                parse_and_run(text, SYMBOLS, exact)
-                return
-            with budgets.deadline(budgets.CLAIM_SECONDS.value):
-                parse_and_run(text, {**SYMBOLS, "diff": bounded_diff}, exact)
-        except budgets.OutOfTime:
-            pass
+        if exact:  # past the clock: the claim's verdict, too costly
+            budgets.within(budgets.CLAIM_SECONDS.value, lambda: parse_and_run(text, {**SYMBOLS, "diff": bounded_diff}, exact))
+        else:
+            parse_and_run(text, SYMBOLS, exact)
     bounded(check)
 
 

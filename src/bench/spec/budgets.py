@@ -16,9 +16,12 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import TypeVar
+
+T = TypeVar("T")
 
 
 def cores() -> int:
@@ -105,19 +108,34 @@ def _count(number: float) -> str:
 
 class OutOfTime(BaseException):
     """A piece of work ran past its wall-clock budget (a BaseException: no ``except Exception`` of a library
-    under the bench swallows it; :func:`deadline`'s caller catches it)."""
+    under the bench swallows it). ``token`` names the deadline that ran out; :func:`within` catches its own only."""
 
-    def __init__(self, seconds: float) -> None:
+    def __init__(self, seconds: float, token: object = None) -> None:
         self.seconds = seconds
+        self.token = token
         super().__init__(f"over {seconds:g} s")
 
 
+def within(seconds: float, work: Callable[[], T]) -> tuple[bool, T | None]:
+    """``(True, work())`` if ``work`` ends within ``seconds`` of wall-clock time, else ``(False, None)``. An outer
+    deadline that runs out meanwhile is not this one's to catch: its OutOfTime passes through."""
+    token = object()
+    try:
+        with deadline(seconds, token):
+            return True, work()
+    except OutOfTime as exc:
+        if exc.token is not token:
+            raise
+        return False, None
+
+
 @contextmanager
-def deadline(seconds: float) -> Iterator[None]:
-    """Raise :class:`OutOfTime` in the block once ``seconds`` of wall-clock time have passed (SIGALRM, so in the
-    main thread only; elsewhere the block runs unbounded). Pure-Python work such as sympy's stops at its next
-    bytecode; a single native call (a big-integer product, bounded in size by the estimates) first ends. Inside
-    another deadline the inner one ends no later than the outer, which is re-armed with what is left of it."""
+def deadline(seconds: float, token: object = None) -> Iterator[None]:
+    """Raise ``OutOfTime(seconds, token)`` in the block once ``seconds`` of wall-clock time have passed (SIGALRM,
+    so in the main thread only; elsewhere the block runs unbounded). Pure-Python work such as sympy's stops at its
+    next bytecode; a single native call (a big-integer product, bounded in size by the estimates) first ends.
+    Inside another deadline the inner one ends no later than the outer, which is re-armed with what is left of
+    it (at once if nothing is); catch an OutOfTime through :func:`within`, which tells the two apart."""
     if not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -125,7 +143,7 @@ def deadline(seconds: float) -> Iterator[None]:
     start = time.monotonic()
 
     def expire(signum: int, frame: object) -> None:
-        raise OutOfTime(seconds)
+        raise OutOfTime(seconds, token)
 
     previous = signal.signal(signal.SIGALRM, expire)  # 1e-6 s at least (0 would disarm it), 1e8 at most (time_t)
     signal.setitimer(signal.ITIMER_REAL, min(max(seconds, 1e-6), outer or 1e8, 1e8))

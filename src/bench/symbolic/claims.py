@@ -384,9 +384,9 @@ class ClaimsParser:
     def claim_within(self, index: int, raw: dict) -> Claim:
         """:meth:`claim` within the wall-clock budget per claim; past it, or past an estimate, bad input."""
         try:
-            with budgets.deadline(self.seconds):
-                return self.claim(index, raw)
-        except budgets.OutOfTime:
+            done, claim = budgets.within(self.seconds, lambda: self.claim(index, raw))
+            if done:
+                return claim
             problem = f"too costly to read (over {self.seconds:g} s, the budget per claim)"
         except OverBudget as exc:
             problem = f"too costly to read: {exc}"
@@ -710,9 +710,10 @@ class Judge:
         inf, not a numpy warning (the CLI makes those errors), so numpy's floating-point errors are ignored here."""
         claim.context.truth_arrays(claim.quantity)
         try:
-            with budgets.deadline(self.seconds), np.errstate(all="ignore"):
-                return self.judge(claim)
-        except budgets.OutOfTime:
+            with np.errstate(all="ignore"):
+                done, result = budgets.within(self.seconds, lambda: self.judge(claim))
+            if done:
+                return result
             note = f"too costly: not decided within {self.seconds:g} s (the budget per claim)"
         except OverBudget as exc:
             note = f"too costly: {exc}"
