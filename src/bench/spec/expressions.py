@@ -11,7 +11,7 @@ whitelist of constructs is turned into sympy, node by node:
 * number literals: ``int`` becomes ``sympy.Integer``, ``float`` becomes
   ``sympy.Float(<the literal's text>)`` (exactly what ``parse_expr`` gave);
 * names from the caller's ``symbols`` mapping, else from :data:`FUNCTIONS`;
-* unary ``+ -``, binary ``+ - * / **``;
+* unary ``+ -``, binary ``+ - * / **`` (an exponent is a number);
 * calls of whitelisted callables with positional arguments only.
 
 Everything else (attributes, subscripts, strings, lambdas, comprehensions,
@@ -244,6 +244,9 @@ class _Builder:
         if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
             left, right = self.build(node.left, depth + 1), self.build(node.right, depth + 1)
             if isinstance(node.op, ast.Pow):
+                if isinstance(right, sympy.Basic) and not isinstance(right, sympy.Number):  # no arm's formula has one
+                    raise _Refused(f"the exponent of {clipped(ast.unparse(node), 40)} is not a number (exponents are "
+                                   "numbers: the code that evaluates a claim takes no other)")
                 self.sizes.check_power(left, right)
             else:
                 self.sizes.check_sum([left, right])
