@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING
 from bench.cli import terminal
 from bench.cli.terminal import visible
 from bench.cli.commands import defaults
-from bench.cli.commands.arguments import positive, seed
+from bench.cli.commands.arguments import integer_at_least, positive_number, seed
+from bench.spec.budgets import CLAIM_SECONDS, HELD_SAMPLES
 from bench.symbolic.conventions import CONVENTION
 
 if TYPE_CHECKING:
@@ -30,17 +31,20 @@ def register(commands: argparse._SubParsersAction) -> None:
                     "additive constant. A context's substitute applies to the bench's result and to the claim. With "
                     "--problem, the teacher's problem file holds the arms, special cases, names and required entries; "
                     "each student's file holds only [[claims]] against its contexts. Exit 0: every claim holds; 1: one "
-                    "does not (or cannot be decided); 2: bad input (every bad claim is one line on stderr, the other "
-                    "claims are still judged).")
+                    "does not (or cannot be decided); 2: bad input (one line on stderr per bad file: its first problem "
+                    "and the lines of the others; the other claims are still judged).")
     p.add_argument("claims", nargs="+", metavar="CLAIMS.toml", help="claims files, or folders of them (*.toml)")
     p.add_argument("--problem", metavar="PROBLEM.toml", help="grade the files against this problem file (the teacher's)")
     p.add_argument("--grades", metavar="FILE.csv", type=Path,
                    help="write one row per file: " + ", ".join(GRADE_COLUMNS))
     p.add_argument("--hints-only", action="store_true",
                    help="for students: verdicts and hints, not the corrected expressions")
-    p.add_argument("--samples", type=positive, default=defaults.CLAIM_SAMPLES,
+    p.add_argument("--samples", type=integer_at_least(1, HELD_SAMPLES, "samples"), default=defaults.CLAIM_SAMPLES,
                    help=f"random states and parameter sets for counter-examples and hints (default {defaults.CLAIM_SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
+    p.add_argument("--claim-seconds", type=positive_number, default=CLAIM_SECONDS.value, metavar="S",
+                   help=f"wall-clock budget to read and judge one claim; past it the claim is undecided, too costly "
+                        f"(default {CLAIM_SECONDS.value:g})")
     p.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")
     p.set_defaults(run=run)
 
@@ -152,7 +156,8 @@ def run(args: argparse.Namespace) -> int:
         step("deriving and judging")
         from bench.symbolic.claims import check_files
 
-        reports, provenance, problem = check_files(args.claims, args.problem, samples=args.samples, seed=args.seed)
+        reports, provenance, problem = check_files(args.claims, args.problem, samples=args.samples, seed=args.seed,
+                                                   seconds=args.claim_seconds)
     many = len(reports) > 1 or problem is not None
     bad = [r for r in reports if r.error is not None or r.errors]
     failed = [r for rep in reports for r in rep.results if not r.holds]
@@ -182,9 +187,21 @@ def run(args: argparse.Namespace) -> int:
         terminal.stderr.print(f"bench: warning: student '{terminal.visible(name)}' is named by {len(paths)} files "
                               f"({', '.join(map(terminal.visible, paths))}): one row each, to be told apart by the teacher",
                               markup=False, highlight=False, soft_wrap=True)
-    for rep in reports:  # bad input: one line each on stderr
-        if rep.error is not None:
-            terminal.stderr.print(f"bench: error: {terminal.visible(rep.error)}", markup=False, highlight=False, soft_wrap=True)
-        for e in rep.errors:
-            terminal.stderr.print(f"bench: error: {terminal.visible(e.error)}", markup=False, highlight=False, soft_wrap=True)
+    for line in error_lines(reports):
+        terminal.stderr.print(line, markup=False, highlight=False, soft_wrap=True)
     return 2 if bad else 1 if failed else 0
+
+
+def error_lines(reports: list[FileReport]) -> list[str]:
+    """Bad input, one line per bad file (as bench audit does per bad model): the file's first problem, and the
+    lines of its other bad claims (each is in the report too)."""
+    lines = []
+    for rep in reports:
+        first = rep.error if rep.error is not None else rep.errors[0].error if rep.errors else None
+        if first is None:
+            continue
+        others = [e.line for e in rep.errors if e.error is not first]
+        more = (f" (and {len(others)} more bad claim{'s' if len(others) > 1 else ''} in this file: "
+                f"line{'s' if len(others) > 1 else ''} {', '.join(map(str, others))})") if others else ""
+        lines.append(f"bench: error: {terminal.visible(first)}{more}")
+    return lines

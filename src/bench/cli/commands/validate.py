@@ -13,16 +13,17 @@ from bench.cli.commands import defaults
 from bench.cli.commands.arguments import (
     arm,
     arm_title,
-    non_negative,
     output_file,
     output_folder,
-    positive,
     seed,
     shipped_arms,
+    streamed_samples,
+    workers,
 )
 from bench.cli.commands.recording_options import DEFAULTS as RECORDING_DEFAULTS
 from bench.cli.commands.recording_options import add_recording_options, options_from
 from bench.outputs import wrote
+from bench.spec import budgets
 from bench.spec.errors import BenchInputError
 
 if TYPE_CHECKING:
@@ -35,10 +36,10 @@ def register(commands: argparse._SubParsersAction) -> None:
                                         "at sampled states; exit 0 if every check passes, 1 if one fails.")
     p.add_argument("arms", nargs="*", type=arm, metavar="ARM",
                    help="arm names (see --list) or spec.toml paths; default: every arm")
-    p.add_argument("--samples", type=non_negative, default=defaults.SAMPLES,
+    p.add_argument("--samples", type=streamed_samples, default=defaults.SAMPLES,
                    help=f"random states per arm (default {defaults.SAMPLES})")
     p.add_argument("--seed", type=seed, default=defaults.SEED, help=f"sampling seed (default {defaults.SEED})")
-    p.add_argument("--workers", type=positive, default=defaults.workers(),
+    p.add_argument("--workers", type=workers, default=defaults.workers(),
                    help="processes for long sweeps (default: one per core; the report does not depend on it)")
     p.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")
     p.add_argument("--junit", type=output_file("JUnit XML"), metavar="FILE.xml",
@@ -70,6 +71,9 @@ def run(args: argparse.Namespace) -> int:
     if args.record is None and recording_options_given:
         verb = "apply" if len(recording_options_given) > 1 else "applies"
         raise BenchInputError("bench validate", f"{', '.join(recording_options_given)} {verb} only with --record DIR")
+    held = budgets.at_most(budgets.HELD_SAMPLES, args.samples, "samples")
+    if held and (args.align or args.record is not None):  # these hold every state at once
+        raise BenchInputError("--samples", f"{held} with --align or --record: {budgets.HELD_SAMPLES.what}")
     if args.align or args.mjcf is not None:
         return run_on_specs(args, arms)
     from bench.validation.validate import validate
@@ -90,10 +94,10 @@ def record_all(args: argparse.Namespace, arms: list[str], progress: object) -> R
     from bench.validation.validate import Report
 
     specs = [load_spec(a) for a in arms]  # check every input before any work
+    options = options_from(args)
     made = output_folder_made(args.record)  # its parent exists (checked with the arguments)
     written: list[Path] = []  # new files of this run (a file it replaced is complete: it stays)
     try:
-        options = options_from(args)
         robots = []
         for s in specs:
             path = args.record / f"{s.name}.rrd"
