@@ -89,3 +89,17 @@ def _schemas(node: object) -> list[dict]:
     if isinstance(node, list):
         return [s for value in node for s in _schemas(value)]
     return []
+
+
+def test_the_limits_page_lists_every_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every limit of bench.spec.budgets is on the security page's generated list, with its value; a limit
+    added to the module appears (the twin: the page follows the module, not a copy)."""
+    from bench.cli.reference import limits_markdown
+    from bench.spec import budgets
+
+    text = limits_markdown()
+    for name, limit in budgets.LIMITS.items():
+        assert f"`{name}` = " in text, name
+    assert "`TEXT_BYTES` = 16,777,216:" in text
+    monkeypatch.setitem(budgets.LIMITS, "PLANTED", budgets.Limit(7, "a planted limit"))
+    assert "`PLANTED` = 7: a planted limit" in limits_markdown()

@@ -209,3 +209,16 @@ def _plural(kind: str) -> str:
     if kind.startswith("array"):
         return "arrays" + kind.removeprefix("array")
     return " or ".join(k if k == "any" else f"{k}s" for k in kind.split(" or "))
+
+
+# --- budgets --------------------------------------------------------------------------------------------
+def limits_markdown() -> str:
+    """Every budget of :mod:`bench.spec.budgets` (the one source of the limits the readers check), as a list:
+    its name, value and what it counts."""
+    from bench.spec import budgets
+
+    lines = []
+    for name, limit in budgets.LIMITS.items():
+        value = f"{limit.value:,}" if isinstance(limit.value, int) else f"{limit.value:g}"
+        lines.append(f"- `{name}` = {value}: {escape(limit.what)}")
+    return "\n".join(lines) + "\n"
