@@ -187,6 +187,9 @@ def load_task(path: FilePath) -> Waypoints:
             raise fail(steps, "p", f"{label}.p: {len(p)} coordinates, but waypoints[1] has {len(points[0])}")
         if times and not t > times[-1]:
             raise fail(steps, "t", f"{label}.t: {t:g} s is not after waypoints[{i}]'s {times[-1]:g} s")
+        if times and t - times[-1] < budgets.SEGMENT_SECONDS.value:
+            raise fail(steps, "t", f"{label}.t: {t - times[-1]:.3g} s after waypoints[{i}] "
+                                   f"(at least {budgets.SEGMENT_SECONDS.value:g} s between waypoints)")
         times.append(float(t))
         points.append([float(c) for c in p])
     if budgets.over(budgets.TASK_SECONDS, times[-1] - times[0]):

@@ -72,6 +72,8 @@ HELD_SAMPLES = Limit(10**6, "states held in memory at once (bench audit, check, 
 PATH_STEPS = Limit(100_000, "steps of a singularity path ([singularities.path] steps)")
 TRAJECTORY_POINTS = Limit(10**6, "points of a recorded trajectory (--duration × --rate)")
 TASK_SECONDS = Limit(100.0, "duration of a task (s): its last waypoint's t − its first's")
+SEGMENT_SECONDS = Limit(1e-3, "shortest time between two waypoints (s): a shorter minimum-jerk segment's "
+                              "accelerations overflow")
 MAGNITUDE = Limit(1e12, "|value| of a spec's number, a waypoint's, a numeric option's or a swept value, in SI units")
 WORKERS = Limit(max(4, 2 * cores()), "worker processes (twice the cores this process may use, at least 4)")
 IN_FLIGHT_CHUNKS = Limit(4, "chunks queued per worker process at once (the rest are drawn as workers free up)")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 import tomllib
 from pathlib import Path
 
@@ -58,6 +59,11 @@ def parse_toml(text: str, path: Path | str) -> dict:
         raw = tomllib.loads(text)
     except RecursionError:
         raise BenchInputError(path, deep) from None
+    except ValueError as exc:  # int() past Python's 4300 digits, which tomllib does not turn into a TOMLDecodeError
+        if isinstance(exc, tomllib.TOMLDecodeError):
+            raise
+        raise BenchInputError(path, f"an integer of more than {sys.get_int_max_str_digits()} digits: "
+                                    "beyond what Python reads (and any physical quantity)") from None
     level: list[tuple[object, int]] = [(raw, 1)]
     while level:
         value, depth = level.pop()

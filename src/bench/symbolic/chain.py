@@ -226,8 +226,13 @@ class SerialRows:
     def ring_rows(self) -> list[composite.Row]:
         """The rows in the ring, for :mod:`bench.symbolic.composite`."""
         arm = self.arm
-        return [composite.Row.of(arm.ring, row.kind, self.joint_angle(i), self.alpha[i], arm.harmonic(row.a, f"dh[{i + 1}].a"),
-                                 arm.harmonic(self.joint_offset(i), f"dh[{i + 1}].d")) for i, row in enumerate(self.rows)]
+        try:
+            return [composite.Row.of(arm.ring, row.kind, self.joint_angle(i), self.alpha[i],
+                                     arm.harmonic(row.a, f"dh[{i + 1}].a"), arm.harmonic(self.joint_offset(i), f"dh[{i + 1}].d"))
+                    for i, row in enumerate(self.rows)]
+        except NotTrigPolynomial as exc:  # cos or sin of a constant angle is irrational (α = π/3: sin α = √3/2)
+            raise BenchInputError(arm.chain.source, f"a DH angle whose cos or sin is not rational ({exc}): the exact "
+                                  "symbolic derivation takes constant angles that are multiples of pi/2") from None
 
     def to_coordinates(self, columns: list[list]) -> list[list]:
         """Per-row columns ∂(·)/∂θ_r as columns over q: col_k = Σ_r C_rk col_r (the chain rule through θ = C q)."""
