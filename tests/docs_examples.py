@@ -8,7 +8,8 @@ sizes). A comment ``# exit N`` on the command gives its expected exit code (defa
 
 A comment line right before the block's fence tags it:
 
-    <!-- docs: slow -->            run only by ``pytest -m slow`` (CI runs it: .ci/run)
+    <!-- docs: slow -->            run only by ``pytest -m slow`` (CI runs it: .ci/run), wherever the page
+                                   (tests/test_docs.py runs a few pages' examples in the suite, the rest so too)
     <!-- docs: not run: REASON --> never run (the test suite itself, a display) — counted and listed
 
 A ``python`` block is an example too: it is run whole with the suite's interpreter (exit 0 expected).

@@ -31,8 +31,15 @@ def _all_examples() -> list[Example]:
     return [e for page in PAGES for e in examples(page, ROOT)]
 
 
+# The pages whose examples run in the 10-minute suite (the front page, the first tutorial, the exit codes, the
+# install check); every other example runs in CI's slow pass after the suite (.ci/run: pytest -m slow), as the
+# ones tagged slow do. Both passes run on every CI run.
+SUITE_PAGES = {Path("README.md"), Path("docs/tutorials/validate.md"), Path("docs/reference/exit-codes.md"),
+               Path("docs/how-to/install.md")}
+
+
 def _param(example: Example) -> object:
-    marks = [pytest.mark.slow] if example.tag == "slow" else []
+    marks = [pytest.mark.slow] if example.tag == "slow" or example.page not in SUITE_PAGES else []
     return pytest.param(example, id=example.name, marks=marks)
 
 
