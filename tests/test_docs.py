@@ -47,7 +47,7 @@ RUN = [_param(e) for e in _all_examples() if not e.tag.startswith("not run")]
 
 
 @pytest.fixture(scope="module")
-def workdirs(tmp_path_factory: pytest.TempPathFactory) -> dict[Path, Path]:
+def workdirs() -> dict[Path, Path]:
     """One working copy per page, made when the page's first example runs."""
     return {}
 
@@ -67,7 +67,7 @@ def run(command: Command, cwd: Path, language: str = "console") -> subprocess.Co
                BENCH_CACHE_DIR=str(cwd / "cache"), MUJOCO_GL="disable", COLUMNS="160",
                PYTHONUNBUFFERED="1", PYTHONPATH=str(ROOT / "src"))
     argv = [sys.executable, "-c", command.text] if language == "python" else ["bash", "-c", command.text]
-    return subprocess.run(argv, cwd=cwd, env=env, capture_output=False,
+    return subprocess.run(argv, cwd=cwd, env=env,
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
 
 
